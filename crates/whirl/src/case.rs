@@ -1,0 +1,5 @@
+//! stub
+#[derive(Debug, Clone)]
+pub struct Case;
+#[derive(Debug, Clone)]
+pub struct CaseError;

@@ -1,0 +1,220 @@
+//! Film models: the force of the oil film on the journal.
+//!
+//! One trait, [`FilmModel`], and its implementations:
+//!
+//! * [`analytic::AnalyticFilm`] — the short (Eq. 2), long (Eq. 3) and harmonic-combination
+//!   (Eq. 4) closed-form pressures, integrated over a π or 2π film.
+//! * [`reynolds::ReynoldsFilm`] — the finite-length Reynolds equation (Eq. 1) by finite
+//!   volumes on a (θ, z) grid, with the cavitation conditions of [`Cavitation`].
+//!
+//! A model is a *plan*: built once for a bearing, lubricant and grid (all the allocation and
+//! the constant part of the set-up happen there) and then asked for forces many times.
+//! Models take `&mut self` so that they may keep workspaces and warm starts (the Reynolds
+//! solver keeps its last cavitated set). A mass-conserving (JFO / Elrod–Adams) model carries
+//! a film-content field from one time step to the next: it will do so through
+//! [`FilmModel::accept_step`], which an integrator calls once per accepted step; every model
+//! here is memoryless and ignores it.
+//!
+//! ## Nondimensional form used inside
+//!
+//! With `H = h/c`, `Z = z/R` and `p = μ (R/c)² P` (P in s⁻¹), Eq. 1 becomes
+//!
+//! ```text
+//! ∂/∂θ (H³ ∂P/∂θ) + ∂/∂Z (H³ ∂P/∂Z) = 6 ω ∂H/∂θ + 12 ∂H/∂t,
+//! ```
+//!
+//! which stays valid for ω = 0 (pure squeeze), and `F = −μ (R/c)² R² ∫∫ P (cos θ, sin θ) dθ dZ`.
+
+pub mod analytic;
+pub mod geometry;
+pub mod pressure;
+pub mod reynolds;
+mod banded;
+mod separable;
+
+pub use pressure::PressureField;
+
+use crate::bearing::{FilmForce, JournalState};
+use serde::{Deserialize, Serialize};
+
+/// Which film model computes the pressure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FilmKind {
+    /// Finite-length Reynolds equation on a grid (Eq. 1).
+    Reynolds,
+    /// Infinitely short bearing (Ocvirk), Eq. 2.
+    Short,
+    /// Infinitely long bearing (Sommerfeld), Eq. 3.
+    Long,
+    /// Harmonic combination 1/P = 1/P_s + 1/P_l (Hirani), Eq. 4.
+    Harmonic,
+}
+
+impl FilmKind {
+    /// Every kind, in the order the CLI lists them.
+    pub const ALL: [FilmKind; 4] = [FilmKind::Reynolds, FilmKind::Short, FilmKind::Long, FilmKind::Harmonic];
+    /// The lowercase name used in TOML and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            FilmKind::Reynolds => "reynolds",
+            FilmKind::Short => "short",
+            FilmKind::Long => "long",
+            FilmKind::Harmonic => "harmonic",
+        }
+    }
+}
+
+impl std::str::FromStr for FilmKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        FilmKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s.trim().to_ascii_lowercase())
+            .ok_or_else(|| format!("unknown film model `{s}` (expected reynolds, short, long or harmonic)"))
+    }
+}
+
+/// How the film treats sub-ambient pressure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Cavitation {
+    /// Full 2π film, negative pressures kept (the paper's CFD, no cavitation).
+    Sommerfeld,
+    /// Solve the full film, then set negative pressures to zero (π film, half-Sommerfeld).
+    Gumbel,
+    /// Swift–Stieber: the complementarity problem p ≥ 0, Lp − f ≥ 0, p (Lp − f) = 0, solved
+    /// exactly on the grid.
+    Reynolds,
+}
+
+impl Cavitation {
+    /// Every condition, in the order the CLI lists them.
+    pub const ALL: [Cavitation; 3] = [Cavitation::Sommerfeld, Cavitation::Gumbel, Cavitation::Reynolds];
+    /// The lowercase name used in TOML and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Cavitation::Sommerfeld => "sommerfeld",
+            Cavitation::Gumbel => "gumbel",
+            Cavitation::Reynolds => "reynolds",
+        }
+    }
+}
+
+impl std::str::FromStr for Cavitation {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Cavitation::ALL
+            .into_iter()
+            .find(|k| k.name() == s.trim().to_ascii_lowercase())
+            .ok_or_else(|| format!("unknown cavitation model `{s}` (expected sommerfeld, gumbel or reynolds)"))
+    }
+}
+
+/// A (θ, z) grid: `around` nodes around the circumference (periodic) and `along` nodes along
+/// the length, both bearing ends included (where p = 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Grid {
+    pub around: usize,
+    pub along: usize,
+}
+
+impl Grid {
+    /// The paper's CFD grid: 120 divisions around, 20 along.
+    pub const PAPER: Grid = Grid { around: 120, along: 20 };
+    /// Fewest nodes around the circumference.
+    pub const MIN_AROUND: usize = 8;
+    /// Fewest nodes along the length (ends included).
+    pub const MIN_ALONG: usize = 3;
+    /// Most nodes in all (a guard against typos that would ask for gigabytes).
+    pub const MAX_NODES: usize = 4_000_000;
+
+    /// Checks the limits above.
+    pub fn validate(&self) -> Result<(), FilmError> {
+        if self.around < Self::MIN_AROUND
+            || self.along < Self::MIN_ALONG
+            || self.around.saturating_mul(self.along) > Self::MAX_NODES
+        {
+            return Err(FilmError::BadGrid { around: self.around, along: self.along });
+        }
+        Ok(())
+    }
+}
+
+impl std::fmt::Display for Grid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}x{}", self.around, self.along)
+    }
+}
+
+impl std::str::FromStr for Grid {
+    type Err = String;
+    /// Parses `"120x20"` (nodes around × nodes along).
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || format!("bad grid `{s}`: expected AROUNDxALONG, e.g. 120x20");
+        let (a, b) = s.trim().split_once(['x', 'X', '×']).ok_or_else(bad)?;
+        let around = a.trim().parse().map_err(|_| bad())?;
+        let along = b.trim().parse().map_err(|_| bad())?;
+        let g = Grid { around, along };
+        g.validate().map_err(|e| e.to_string())?;
+        Ok(g)
+    }
+}
+
+/// What can go wrong when a film is built or asked for a force.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FilmError {
+    #[error("journal touches the bearing: eccentricity ratio {eccentricity} ≥ 1")]
+    Contact { eccentricity: f64 },
+    #[error("journal state is not finite: x = {x}, y = {y}, vx = {vx}, vy = {vy}")]
+    NonFiniteState { x: f64, y: f64, vx: f64, vy: f64 },
+    #[error("speed must be finite, got ω = {omega} rad/s")]
+    NonFiniteSpeed { omega: f64 },
+    #[error(
+        "grid {around}x{along} is outside the limits (at least {} around, {} along, at most {} nodes)",
+        Grid::MIN_AROUND,
+        Grid::MIN_ALONG,
+        Grid::MAX_NODES
+    )]
+    BadGrid { around: usize, along: usize },
+    #[error("the {model} film has no closed form with {cavitation} cavitation; use sommerfeld (2π film) or gumbel (π film)")]
+    UnsupportedCavitation { model: &'static str, cavitation: &'static str },
+    #[error("cavitation (Swift–Stieber) active set did not settle in {iterations} iterations")]
+    CavitationNotConverged { iterations: usize },
+    #[error("film matrix lost positive definiteness at row {row} (pivot {pivot})")]
+    NotPositiveDefinite { row: usize, pivot: f64 },
+}
+
+/// The force of an oil film on the journal.
+pub trait FilmModel: Send {
+    /// Film force on the journal (N) for the journal state and spin speed ω (rad/s).
+    fn force(&mut self, state: &JournalState, omega: f64) -> Result<FilmForce, FilmError>;
+
+    /// Pressure field (Pa) on this model's (θ, z) grid.
+    fn pressure(&mut self, state: &JournalState, omega: f64) -> Result<PressureField, FilmError>;
+
+    /// Radial clearance c of the bearing this film belongs to, m.
+    fn clearance(&self) -> f64;
+
+    /// Called by an integrator once per accepted time step; models with memory (a
+    /// mass-conserving film's content) advance it here. The default does nothing.
+    fn accept_step(&mut self, _state: &JournalState, _dt: f64) {}
+
+    /// Number of film solves (force or pressure evaluations) so far.
+    fn solves(&self) -> u64;
+}
+
+/// Checks a state before a film is asked for its force.
+pub(crate) fn check_state(state: &JournalState, omega: f64, clearance: f64) -> Result<(), FilmError> {
+    if !state.is_finite() {
+        return Err(FilmError::NonFiniteState { x: state.x, y: state.y, vx: state.vx, vy: state.vy });
+    }
+    if !omega.is_finite() {
+        return Err(FilmError::NonFiniteSpeed { omega });
+    }
+    let eccentricity = state.eccentricity() / clearance;
+    if eccentricity >= 1.0 {
+        return Err(FilmError::Contact { eccentricity });
+    }
+    Ok(())
+}
