@@ -26,6 +26,7 @@
 
 pub mod bearing;
 pub mod case;
+pub mod closed_form;
 pub mod film;
 pub mod linear;
 pub mod nondim;

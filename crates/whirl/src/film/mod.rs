@@ -218,3 +218,17 @@ pub(crate) fn check_state(state: &JournalState, omega: f64, clearance: f64) -> R
     }
     Ok(())
 }
+
+/// Builds the film model a case asks for.
+pub fn build(
+    kind: FilmKind,
+    cavitation: Cavitation,
+    bearing: &crate::Bearing,
+    lubricant: &crate::Lubricant,
+    grid: Grid,
+) -> Result<Box<dyn FilmModel>, FilmError> {
+    Ok(match kind {
+        FilmKind::Reynolds => Box::new(reynolds::ReynoldsFilm::new(bearing, lubricant, grid, cavitation)?),
+        _ => Box::new(analytic::AnalyticFilm::new(kind, cavitation, bearing, lubricant, grid)?),
+    })
+}

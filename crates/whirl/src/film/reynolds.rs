@@ -1,1 +1,409 @@
-//! stub
+//! The finite-length Reynolds equation (Eq. 1) by finite volumes on a (θ, z) grid.
+//!
+//! Nodes `θ_i = iΔθ` (i = 0..n, periodic, Δθ = 2π/n) and `Z_j = −Λ + jΔZ` (j = 0..nz, both
+//! ends included, `P = 0` there, `ΔZ = 2Λ/(nz − 1)`, `Λ = L/(2R)`). Each node owns the cell
+//! `[θ_i ± Δθ/2] × [Z_j ± ΔZ/2]`; integrating Eq. 1 over it gives
+//!
+//! ```text
+//! [H³_{i+½}(P_{i+1,j} − P_ij) − H³_{i−½}(P_ij − P_{i−1,j})] / Δθ²
+//!     + H³_i (P_{i,j+1} − 2P_ij + P_{i,j−1}) / ΔZ²
+//!     = sinc(Δθ/2) [6 ω ∂H/∂θ(θ_i) + 12 ∂H/∂t(θ_i)]
+//! ```
+//!
+//! with the film thickness evaluated exactly at the cell faces. The right-hand side is the
+//! exact cell average of Eq. 1's right-hand side: `(H_{i+½} − H_{i−½})/Δθ = sinc·∂H/∂θ(θ_i)`
+//! and the cell average of `∂H/∂t = −Ẋ cos θ − Ẏ sin θ` carries the same `sinc(Δθ/2)`, so the
+//! discrete film keeps the exact property that a whirl ψ̇ of the line of centres acts like a
+//! change of ω to ω − 2ψ̇. The scheme is second order in Δθ and ΔZ (tested). The force is
+//! the trapezoid rule `F = −μ (R/c)² R² Σ P_ij (cos θ_i, sin θ_i) Δθ ΔZ`.
+//!
+//! ## Cavitation
+//!
+//! * [`Cavitation::Sommerfeld`]: the full film, solved by separation of variables
+//!   (`separable`), exact and O(N).
+//! * [`Cavitation::Gumbel`]: the same, then negative pressures set to zero.
+//! * [`Cavitation::Reynolds`] (Swift–Stieber): the linear complementarity problem
+//!   `P ≥ 0, w = M P − b ≥ 0, Pᵀw = 0` for the symmetric M-matrix `M` (minus the operator,
+//!   times the cell volume). Solved exactly by a primal–dual active set (semismooth Newton on
+//!   `min(P, w) = 0`): on the cavitated set P = 0, elsewhere `w = 0`; cavitate free nodes with
+//!   `P < 0`, release cavitated nodes with `w < 0`, repeat until the set does not change
+//!   (finite for M-matrices; Hintermüller, Ito & Kunisch 2003). Cavitated nodes become
+//!   identity rows, so every iterate is a banded SPD solve. The grid is halved by the mirror
+//!   symmetry in z of an aligned journal, and θ is ordered 0, 1, n−1, 2, n−2, … so that the
+//!   periodic closure stays inside a band of half-width `2·⌈m/2⌉` (m interior nodes along).
+//!   The set of the last solve is the warm start of the next one.
+
+use super::banded::BandedCholesky;
+use super::separable::SeparablePlan;
+use super::{check_state, Cavitation, FilmError, FilmModel, Grid, PressureField};
+use crate::bearing::{Bearing, FilmForce, JournalState, Lubricant};
+
+/// Iterations after which the cavitation active set is declared stuck.
+const MAX_ACTIVE_SET_ITERATIONS: usize = 100;
+
+/// The finite-length Reynolds film: a plan for one bearing, lubricant, grid and cavitation
+/// condition, asked for forces many times.
+#[derive(Debug, Clone)]
+pub struct ReynoldsFilm {
+    bearing: Bearing,
+    viscosity: f64,
+    grid: Grid,
+    cavitation: Cavitation,
+    n: usize,
+    m: usize,
+    dtheta: f64,
+    dz: f64,
+    sinc: f64,
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    cos_face: Vec<f64>,
+    sin_face: Vec<f64>,
+    separable: SeparablePlan,
+    h3: Vec<f64>,
+    face: Vec<f64>,
+    rhs: Vec<f64>,
+    interior: Vec<f64>,
+    lcp: Option<Lcp>,
+    solves: u64,
+}
+
+/// The Swift–Stieber workspace on the half grid.
+#[derive(Debug, Clone)]
+struct Lcp {
+    /// Interior nodes along on the half grid, ⌈m/2⌉.
+    mh: usize,
+    /// Row weights: ½ on a midplane row (odd m), 1 elsewhere.
+    weight: Vec<f64>,
+    /// Position of θ-index i in the banded ordering.
+    pos: Vec<usize>,
+    band: BandedCholesky,
+    /// Cavitated flags and pressures, indexed in banded order.
+    cavitated: Vec<bool>,
+    p: Vec<f64>,
+    b: Vec<f64>,
+    warm: bool,
+    last_iterations: usize,
+}
+
+impl ReynoldsFilm {
+    /// Plans a Reynolds film. Fails only for a grid outside [`Grid::validate`].
+    pub fn new(bearing: &Bearing, lubricant: &Lubricant, grid: Grid, cavitation: Cavitation) -> Result<Self, FilmError> {
+        grid.validate()?;
+        let n = grid.around;
+        let m = grid.along - 2;
+        let dtheta = std::f64::consts::TAU / n as f64;
+        let lam = bearing.length / (2.0 * bearing.radius);
+        let dz = 2.0 * lam / (grid.along - 1) as f64;
+        let node = |i: usize| i as f64 * dtheta;
+        let face = |i: usize| (i as f64 + 0.5) * dtheta;
+        let lcp = (cavitation == Cavitation::Reynolds).then(|| Lcp::new(n, m));
+        Ok(Self {
+            bearing: *bearing,
+            viscosity: lubricant.viscosity,
+            grid,
+            cavitation,
+            n,
+            m,
+            dtheta,
+            dz,
+            sinc: (0.5 * dtheta).sin() / (0.5 * dtheta),
+            cos: (0..n).map(|i| node(i).cos()).collect(),
+            sin: (0..n).map(|i| node(i).sin()).collect(),
+            cos_face: (0..n).map(|i| face(i).cos()).collect(),
+            sin_face: (0..n).map(|i| face(i).sin()).collect(),
+            separable: SeparablePlan::new(n, m, dz),
+            h3: vec![0.0; n],
+            face: vec![0.0; n],
+            rhs: vec![0.0; n],
+            interior: vec![0.0; n * m],
+            lcp,
+            solves: 0,
+        })
+    }
+
+    /// The grid this film was planned for.
+    pub fn grid(&self) -> Grid {
+        self.grid
+    }
+
+    /// The cavitation condition.
+    pub fn cavitation(&self) -> Cavitation {
+        self.cavitation
+    }
+
+    /// Active-set iterations of the last Swift–Stieber solve (0 for other conditions).
+    pub fn last_active_set_iterations(&self) -> usize {
+        self.lcp.as_ref().map_or(0, |l| l.last_iterations)
+    }
+
+    /// Forgets the warm-start cavitated set.
+    pub fn reset_warm_start(&mut self) {
+        if let Some(l) = self.lcp.as_mut() {
+            l.warm = false;
+        }
+    }
+
+    fn force_scale(&self) -> f64 {
+        let b = &self.bearing;
+        self.viscosity * (b.radius / b.clearance).powi(2) * b.radius * b.radius
+    }
+
+    /// Film thickness tables and the right-hand side for a state.
+    fn set_up(&mut self, state: &JournalState, omega: f64) {
+        let c = self.bearing.clearance;
+        let (x, y, xd, yd) = (state.x / c, state.y / c, state.vx / c, state.vy / c);
+        let inv_dt2 = 1.0 / (self.dtheta * self.dtheta);
+        for i in 0..self.n {
+            let h = 1.0 - x * self.cos[i] - y * self.sin[i];
+            self.h3[i] = h * h * h;
+            let hf = 1.0 - x * self.cos_face[i] - y * self.sin_face[i];
+            self.face[i] = hf * hf * hf * inv_dt2;
+            let dh_dtheta = x * self.sin[i] - y * self.cos[i];
+            let dh_dt = -(xd * self.cos[i] + yd * self.sin[i]);
+            self.rhs[i] = self.sinc * (6.0 * omega * dh_dtheta + 12.0 * dh_dt);
+        }
+    }
+
+    /// Solves for the state; afterwards the pressure is in `separable` (full films) or in
+    /// `lcp` (Swift–Stieber).
+    fn solve(&mut self, state: &JournalState, omega: f64) -> Result<(), FilmError> {
+        check_state(state, omega, self.bearing.clearance)?;
+        self.solves += 1;
+        self.set_up(state, omega);
+        match self.cavitation {
+            Cavitation::Sommerfeld => self.separable.solve(&self.face, &self.h3, &self.rhs),
+            Cavitation::Gumbel => {
+                self.separable.solve(&self.face, &self.h3, &self.rhs);
+                self.separable.reconstruct(&mut self.interior);
+            }
+            Cavitation::Reynolds => {
+                let mut lcp = self.lcp.take().expect("planned for Swift–Stieber");
+                if !lcp.warm {
+                    self.separable.solve(&self.face, &self.h3, &self.rhs);
+                    self.separable.reconstruct(&mut self.interior);
+                    lcp.seed_from_full_film(&self.interior, self.m);
+                }
+                let result = lcp.solve(self);
+                self.lcp = Some(lcp);
+                result?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Interior pressures P_ij (nondimensional) into `self.interior`, for any condition.
+    fn interior_pressure(&mut self) {
+        match self.cavitation {
+            Cavitation::Sommerfeld => self.separable.reconstruct(&mut self.interior),
+            Cavitation::Gumbel => self.interior.iter_mut().for_each(|p| *p = p.max(0.0)),
+            Cavitation::Reynolds => {
+                let lcp = self.lcp.as_ref().expect("planned for Swift–Stieber");
+                let m = self.m;
+                for i in 0..self.n {
+                    for jint in 1..=m {
+                        let jh = if jint <= lcp.mh { jint - 1 } else { m - jint };
+                        self.interior[i * m + jint - 1] = lcp.p[lcp.pos[i] * lcp.mh + jh];
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl Lcp {
+    fn new(n: usize, m: usize) -> Self {
+        let mh = m.div_ceil(2);
+        let weight = (0..mh).map(|j| if m % 2 == 1 && j == mh - 1 { 0.5 } else { 1.0 }).collect();
+        let pos = (0..n)
+            .map(|i| {
+                if i == 0 {
+                    0
+                } else if i <= n / 2 {
+                    2 * i - 1
+                } else {
+                    2 * (n - i)
+                }
+            })
+            .collect();
+        Self {
+            mh,
+            weight,
+            pos,
+            band: BandedCholesky::new(n * mh, 2 * mh),
+            cavitated: vec![false; n * mh],
+            p: vec![0.0; n * mh],
+            b: vec![0.0; n * mh],
+            warm: false,
+            last_iterations: 0,
+        }
+    }
+
+    fn seed_from_full_film(&mut self, interior: &[f64], m: usize) {
+        let n = self.pos.len();
+        for i in 0..n {
+            for j in 0..self.mh {
+                self.cavitated[self.pos[i] * self.mh + j] = interior[i * m + j] < 0.0;
+            }
+        }
+    }
+
+    /// Calls `link(k, Some(l), g)` for every pair of coupled half-grid nodes with
+    /// conductance g (in M: +g on both diagonals, −g off the diagonal) and `link(k, None, g)`
+    /// for every link of node k to a bearing end (P = 0 there).
+    fn for_each_link(&self, film: &ReynoldsFilm, mut link: impl FnMut(usize, Option<usize>, f64)) {
+        let (n, mh) = (film.n, self.mh);
+        let gz = film.dtheta / film.dz;
+        for i in 0..n {
+            let ip = (i + 1) % n;
+            for j in 0..mh {
+                let k = self.pos[i] * mh + j;
+                // θ-link to (i+1, j): w_j H³_{i+½} ΔZ/Δθ (face[] holds H³_{i+½}/Δθ²).
+                link(k, Some(self.pos[ip] * mh + j), self.weight[j] * film.face[i] * film.dtheta * film.dz);
+                let g = film.h3[i] * gz;
+                if j == 0 {
+                    link(k, None, g);
+                }
+                if j + 1 < mh {
+                    link(k, Some(k + 1), g);
+                }
+            }
+        }
+    }
+
+    fn solve(&mut self, film: &ReynoldsFilm) -> Result<(), FilmError> {
+        let (n, mh) = (film.n, self.mh);
+        let cell = film.dtheta * film.dz;
+        // b = −f w ΔθΔZ in banded order.
+        for i in 0..n {
+            for j in 0..mh {
+                self.b[self.pos[i] * mh + j] = -film.rhs[i] * self.weight[j] * cell;
+            }
+        }
+        let bscale = self.b.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for iteration in 1..=MAX_ACTIVE_SET_ITERATIONS {
+            self.band.clear();
+            let mut band = std::mem::replace(&mut self.band, BandedCholesky::new(0, 0));
+            let cav = &self.cavitated;
+            self.for_each_link(film, |k, l, g| {
+                if !cav[k] {
+                    band.add(k, k, g);
+                }
+                if let Some(l) = l {
+                    if !cav[l] {
+                        band.add(l, l, g);
+                    }
+                    if !cav[k] && !cav[l] {
+                        band.add(k.max(l), k.min(l), -g);
+                    }
+                }
+            });
+            for (k, &c) in cav.iter().enumerate() {
+                if c {
+                    band.add(k, k, 1.0);
+                }
+            }
+            band.factorize()?;
+            for k in 0..self.p.len() {
+                self.p[k] = if cav[k] { 0.0 } else { self.b[k] };
+            }
+            band.solve(&mut self.p);
+            self.band = band;
+
+            // w = M p − b on the cavitated set (p_k = 0 there).
+            let mut w = vec![0.0; self.p.len()];
+            {
+                let p = &self.p;
+                self.for_each_link(film, |k, l, g| {
+                    if let Some(l) = l {
+                        w[k] -= g * p[l];
+                        w[l] -= g * p[k];
+                    }
+                });
+            }
+            let pscale = self.p.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let mut changed = false;
+            for k in 0..self.p.len() {
+                if self.cavitated[k] {
+                    if w[k] - self.b[k] < -1e-13 * bscale {
+                        self.cavitated[k] = false;
+                        changed = true;
+                    }
+                } else if self.p[k] < -1e-13 * pscale {
+                    self.cavitated[k] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                for v in self.p.iter_mut() {
+                    *v = v.max(0.0);
+                }
+                self.warm = true;
+                self.last_iterations = iteration;
+                return Ok(());
+            }
+        }
+        self.warm = false;
+        Err(FilmError::CavitationNotConverged { iterations: MAX_ACTIVE_SET_ITERATIONS })
+    }
+
+    /// Σ_k w_k p_k (cos θ, sin θ) over the whole bearing (both halves).
+    fn weighted_sums(&self, film: &ReynoldsFilm) -> (f64, f64) {
+        let (mut a, mut b) = (0.0, 0.0);
+        for i in 0..film.n {
+            let base = self.pos[i] * self.mh;
+            let s: f64 = (0..self.mh).map(|j| self.weight[j] * self.p[base + j]).sum();
+            a += s * film.cos[i];
+            b += s * film.sin[i];
+        }
+        (2.0 * a, 2.0 * b)
+    }
+}
+
+impl FilmModel for ReynoldsFilm {
+    fn force(&mut self, state: &JournalState, omega: f64) -> Result<FilmForce, FilmError> {
+        self.solve(state, omega)?;
+        let (sa, sb) = match self.cavitation {
+            Cavitation::Sommerfeld => self.separable.weighted_sums(&self.cos, &self.sin),
+            Cavitation::Gumbel => {
+                let m = self.m;
+                let (mut a, mut b) = (0.0, 0.0);
+                for i in 0..self.n {
+                    let s: f64 = self.interior[i * m..(i + 1) * m].iter().map(|p| p.max(0.0)).sum();
+                    a += s * self.cos[i];
+                    b += s * self.sin[i];
+                }
+                (a, b)
+            }
+            Cavitation::Reynolds => self.lcp.as_ref().expect("planned").weighted_sums(self),
+        };
+        let s = -self.force_scale() * self.dtheta * self.dz;
+        Ok(FilmForce { fx: s * sa, fy: s * sb })
+    }
+
+    fn pressure(&mut self, state: &JournalState, omega: f64) -> Result<PressureField, FilmError> {
+        self.solve(state, omega)?;
+        self.interior_pressure();
+        let b = &self.bearing;
+        let (n, nz, m) = (self.n, self.grid.along, self.m);
+        let scale = self.viscosity * (b.radius / b.clearance).powi(2);
+        let mut p = vec![0.0; n * nz];
+        for i in 0..n {
+            for j in 1..=m {
+                p[i * nz + j] = scale * self.interior[i * m + j - 1];
+            }
+        }
+        Ok(PressureField {
+            theta: (0..n).map(|i| i as f64 * self.dtheta).collect(),
+            z: (0..nz).map(|j| -0.5 * b.length + b.length * j as f64 / (nz - 1) as f64).collect(),
+            p,
+        })
+    }
+
+    fn clearance(&self) -> f64 {
+        self.bearing.clearance
+    }
+
+    fn solves(&self) -> u64 {
+        self.solves
+    }
+}
