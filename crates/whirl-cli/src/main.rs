@@ -1,1 +1,46 @@
-fn main(){}
+//! The `whirl` command: a thin shell over the `whirl` library. It parses arguments, calls the
+//! library, and writes tables, JSON and files. No physics here.
+
+mod case_args;
+mod cmd;
+mod table;
+
+use clap::{Parser, Subcommand};
+
+/// Dynamics of plain hydrodynamic journal bearings.
+///
+/// With no --case, every command runs the paper's case study rig (Bently Nevada RK2000,
+/// Table 1: c = 6.5 mil, D = L = 1 in, W = 9.6 N, μ = 0.025 Pa·s) at 1000 rpm with the
+/// full-film Reynolds solver on the paper's 120x20 grid.
+#[derive(Parser)]
+#[command(name = "whirl", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Static equilibrium per speed (or, with --eccentricity, the load carried at ε).
+    Equilibrium(cmd::equilibrium::Args),
+    /// Linear stiffness and damping coefficients at the equilibrium, by perturbation.
+    Coefficients(cmd::equilibrium::Args),
+    /// The film pressure field at the equilibrium as CSV; --grid-study for grid convergence.
+    Pressure(cmd::pressure::Args),
+    /// The paper's case study over 500–8000 rpm for the 2π and the cavitating film.
+    Study(cmd::study::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Equilibrium(a) => cmd::equilibrium::run(&a, false),
+        Command::Coefficients(a) => cmd::equilibrium::run(&a, true),
+        Command::Pressure(a) => cmd::pressure::run(&a),
+        Command::Study(a) => cmd::study::run(&a),
+    };
+    if let Err(e) = result {
+        eprintln!("whirl: error: {e:#}");
+        std::process::exit(2);
+    }
+}

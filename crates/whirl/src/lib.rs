@@ -28,9 +28,11 @@ pub mod bearing;
 pub mod case;
 pub mod closed_form;
 pub mod film;
+pub mod grid_study;
 pub mod linear;
 pub mod nondim;
 pub mod statics;
+pub mod sweep;
 pub mod units;
 
 pub use bearing::{Bearing, FilmForce, JournalState, Lubricant, Rotor};

@@ -1,0 +1,137 @@
+//! `whirl equilibrium` and `whirl coefficients`.
+
+use crate::case_args::{rpm, CaseArgs};
+use crate::table::Table;
+use anyhow::{anyhow, Context, Result};
+use serde_json::{json, Value};
+use whirl::sweep::{self, OperatingReport};
+use whirl::Case;
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct Args {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Answer the inverse question instead: the load carried at these eccentricity ratios
+    /// (comma list, each in (0, 1)), at the first speed.
+    #[arg(long, value_name = "E[,E...]")]
+    pub eccentricity: Option<String>,
+    /// Print a JSON array, one object per speed or eccentricity ratio.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses a comma list of eccentricity ratios.
+fn eccentricities(text: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .map(|s| {
+            let e: f64 = s.trim().parse().map_err(|_| anyhow!("--eccentricity: `{s}` is not a number"))?;
+            if e > 0.0 && e < 1.0 {
+                Ok(e)
+            } else {
+                Err(anyhow!("--eccentricity = {e} is out of range: must be in (0, 1)"))
+            }
+        })
+        .collect()
+}
+
+/// One report as the JSON object the issue specifies.
+pub fn report_json(case: &Case, r: &OperatingReport) -> Value {
+    let p = &r.point;
+    let mut v = json!({
+        "speed_rpm": rpm(p.omega),
+        "sommerfeld": p.sommerfeld_number,
+        "eccentricity": p.eccentricity_ratio,
+        "attitude_deg": p.attitude_angle.to_degrees(),
+        "x_m": p.x,
+        "y_m": p.y,
+        "h_min_m": p.min_film_thickness,
+        "p_max_pa": p.max_pressure,
+        "p_max_angle_deg": p.max_pressure_angle.to_degrees(),
+        "load_n": p.load,
+        "iterations": p.iterations,
+        "residual_n": p.residual,
+        "model": case.film.kind.name(),
+        "cavitation": case.film.cavitation.name(),
+        "grid": case.film.grid.to_string(),
+    });
+    if let (Some(k), Some(nd)) = (&r.coefficients, &r.coefficients_nd) {
+        v["K"] = json!(k.stiffness);
+        v["C"] = json!(k.damping);
+        v["K_nd"] = json!(nd.stiffness);
+        v["C_nd"] = json!(nd.damping);
+    }
+    v
+}
+
+pub fn run(args: &Args, with_coefficients: bool) -> Result<()> {
+    let case = args.case.case()?;
+    let (results, labels): (Vec<_>, Vec<String>) = match &args.eccentricity {
+        Some(text) => {
+            let eps = eccentricities(text)?;
+            let labels = eps.iter().map(|e| format!("ε = {e}")).collect();
+            (sweep::at_eccentricities(&case, &eps, with_coefficients), labels)
+        }
+        None => {
+            let labels = case.speeds.iter().map(|w| format!("{:.1} rpm", rpm(*w))).collect();
+            (sweep::equilibria(&case, with_coefficients), labels)
+        }
+    };
+    let reports = results
+        .into_iter()
+        .zip(&labels)
+        .map(|(r, label)| r.with_context(|| format!("at {label}")))
+        .collect::<Result<Vec<_>>>()?;
+    if args.json {
+        let all: Vec<Value> = reports.iter().map(|r| report_json(&case, r)).collect();
+        println!("{}", serde_json::to_string_pretty(&all)?);
+        return Ok(());
+    }
+    println!(
+        "{} — {} film, {} cavitation, grid {}",
+        case.name,
+        case.film.kind.name(),
+        case.film.cavitation.name(),
+        case.film.grid
+    );
+    let mut t = Table::new(&["rpm", "S", "ε", "attitude °", "x µm", "y µm", "h_min µm", "p_max kPa", "at θ °", "W N"]);
+    for r in &reports {
+        let p = &r.point;
+        t.row(vec![
+            format!("{:.0}", rpm(p.omega)),
+            format!("{:.4}", p.sommerfeld_number),
+            format!("{:.4}", p.eccentricity_ratio),
+            format!("{:.2}", p.attitude_angle.to_degrees()),
+            format!("{:.2}", p.x * 1e6),
+            format!("{:.2}", p.y * 1e6),
+            format!("{:.2}", p.min_film_thickness * 1e6),
+            format!("{:.2}", p.max_pressure * 1e-3),
+            format!("{:.1}", p.max_pressure_angle.to_degrees()),
+            format!("{:.4}", p.load),
+        ]);
+    }
+    print!("{}", t.render());
+    if with_coefficients {
+        println!("\nNondimensional K = c k / W and C = c ω c / W (fixed frame: x horizontal, y up):");
+        let mut t = Table::new(&["rpm", "Kxx", "Kxy", "Kyx", "Kyy", "Cxx", "Cxy", "Cyx", "Cyy"]);
+        for r in &reports {
+            let nd = r.coefficients_nd.as_ref().expect("asked for");
+            let mut row = vec![format!("{:.0}", rpm(r.point.omega))];
+            for m in [&nd.stiffness, &nd.damping] {
+                row.extend(m.iter().flatten().map(|v| format!("{v:.4}")));
+            }
+            t.row(row);
+        }
+        print!("{}", t.render());
+        println!("\nDimensional K (MN/m) and C (kN·s/m):");
+        let mut t = Table::new(&["rpm", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"]);
+        for r in &reports {
+            let k = r.coefficients.as_ref().expect("asked for");
+            let mut row = vec![format!("{:.0}", rpm(r.point.omega))];
+            row.extend(k.stiffness.iter().flatten().map(|v| format!("{:.4}", v * 1e-6)));
+            row.extend(k.damping.iter().flatten().map(|v| format!("{:.4}", v * 1e-3)));
+            t.row(row);
+        }
+        print!("{}", t.render());
+    }
+    Ok(())
+}

@@ -1,0 +1,3 @@
+pub mod equilibrium;
+pub mod pressure;
+pub mod study;

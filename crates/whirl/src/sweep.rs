@@ -1,0 +1,73 @@
+//! Operating points of a case over several speeds or eccentricity ratios, in parallel.
+//!
+//! Each worker plans its own film (a plan is cheap next to the solves it serves), so speeds
+//! run independently on rayon's pool. Results keep the order of the inputs.
+
+use crate::case::Case;
+use crate::film::{self, FilmError};
+use crate::linear::{LinearCoefficients, Perturbation};
+use crate::statics::{at_eccentricity, EquilibriumSolver, OperatingPoint, StaticsError};
+use rayon::prelude::*;
+
+/// An operating point and, when asked for, its linear coefficients.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OperatingReport {
+    pub point: OperatingPoint,
+    /// Dimensional K (N/m) and C (N·s/m), fixed frame.
+    pub coefficients: Option<LinearCoefficients>,
+    /// The same, nondimensional (Eqs. 13–14) with F₀ the load carried.
+    pub coefficients_nd: Option<LinearCoefficients>,
+}
+
+fn report(
+    film: &mut dyn film::FilmModel,
+    case: &Case,
+    point: OperatingPoint,
+    with_coefficients: bool,
+) -> Result<OperatingReport, FilmError> {
+    if !with_coefficients {
+        return Ok(OperatingReport { point, coefficients: None, coefficients_nd: None });
+    }
+    let k = Perturbation::default().coefficients(film, &point.state(), point.omega)?;
+    let nd = k.nondimensional(case.bearing.clearance, point.omega, point.load);
+    Ok(OperatingReport { point, coefficients: Some(k), coefficients_nd: Some(nd) })
+}
+
+/// The static equilibrium under the case's load at each of its speeds.
+pub fn equilibria(case: &Case, with_coefficients: bool) -> Vec<Result<OperatingReport, StaticsError>> {
+    case.speeds
+        .par_iter()
+        .map(|&omega| {
+            let spec = &case.film;
+            let mut film = film::build(spec.kind, spec.cavitation, &case.bearing, &case.lubricant, spec.grid)?;
+            let point = EquilibriumSolver::default().solve(
+                film.as_mut(),
+                &case.bearing,
+                &case.lubricant,
+                case.rotor.load_vector(),
+                omega,
+            )?;
+            Ok(report(film.as_mut(), case, point, with_coefficients)?)
+        })
+        .collect()
+}
+
+/// The operating point at each eccentricity ratio, at the case's first speed, the load
+/// acting along the case's load direction.
+pub fn at_eccentricities(
+    case: &Case,
+    eccentricities: &[f64],
+    with_coefficients: bool,
+) -> Vec<Result<OperatingReport, StaticsError>> {
+    let omega = case.speed();
+    eccentricities
+        .par_iter()
+        .map(|&eps| {
+            let spec = &case.film;
+            let mut film = film::build(spec.kind, spec.cavitation, &case.bearing, &case.lubricant, spec.grid)?;
+            let point =
+                at_eccentricity(film.as_mut(), &case.bearing, &case.lubricant, eps, case.rotor.load_vector(), omega)?;
+            Ok(report(film.as_mut(), case, point, with_coefficients)?)
+        })
+        .collect()
+}
