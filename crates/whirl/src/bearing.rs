@@ -63,7 +63,12 @@ pub struct JournalState {
 impl JournalState {
     /// A journal at rest at (x, y).
     pub fn at(x: f64, y: f64) -> Self {
-        Self { x, y, vx: 0.0, vy: 0.0 }
+        Self {
+            x,
+            y,
+            vx: 0.0,
+            vy: 0.0,
+        }
     }
     /// Eccentricity e = |(x, y)|, m.
     pub fn eccentricity(&self) -> f64 {

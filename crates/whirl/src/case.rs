@@ -1,5 +1,742 @@
-//! stub
-#[derive(Debug, Clone)]
-pub struct Case;
-#[derive(Debug, Clone)]
-pub struct CaseError;
+//! A validated case: bearing, lubricant, rotor, speeds and film model, in SI.
+//!
+//! A [`Case`] comes from the built-in RK2000 rig ([`Case::rk2000`], the paper's Table 1) or
+//! from TOML ([`Case::from_toml_str`], [`Case::from_file`]). Every quantity in TOML may be a
+//! string with a unit (see [`crate::units`]) or a bare number, read as SI:
+//!
+//! ```toml
+//! name = "RK2000"                 # optional
+//!
+//! [bearing]                       # required
+//! diameter = "1 in"               # or radius = "0.5 in": exactly one of the two
+//! length = "1 in"                 # required
+//! clearance = "6.5 mil"           # required, radial
+//!
+//! [lubricant]
+//! viscosity = "25 cP"             # required
+//! density = "870 kg/m^3"          # default 870 kg/m³
+//!
+//! [rotor]
+//! load = "9.6 N"                  # required, static load carried by the bearing
+//! mass = "0.979 kg"               # default load / g (g = 9.80665 m/s²)
+//!
+//! [operation]
+//! speed = "1000 rpm"              # default 1000 rpm; also ["1000 rpm", "2000 rpm"],
+//!                                 # "1000, 2000 rpm" or "500:8000:500 rpm"
+//!
+//! [film]
+//! model = "reynolds"              # reynolds | short | long | harmonic (default reynolds)
+//! cavitation = "sommerfeld"       # sommerfeld | gumbel | reynolds (default sommerfeld)
+//! grid = "120x20"                 # or [120, 20] or { around = 120, along = 20 }
+//! ```
+//!
+//! The file is read as a plain TOML tree, so that an unknown key is reported with its full
+//! dotted path (`bearing.lenght`) and the keys allowed there, and nothing in the input can
+//! make the parser panic. Every number must be finite, and the case is then checked by
+//! [`Case::validate`] (the same check the CLI runs after its overrides):
+//!
+//! | field | limit |
+//! |---|---|
+//! | `bearing.radius` (or `diameter`), `bearing.length` | > 0 |
+//! | `bearing.clearance` | > 0 and < R/10 (the thin-film Reynolds equation needs c ≪ R) |
+//! | `lubricant.viscosity`, `lubricant.density` | > 0 |
+//! | `rotor.load`, `rotor.mass` | > 0 |
+//! | `operation.speed` | at least one; each > 0 rad/s |
+//! | `film.grid` | [`Grid::validate`] |
+//!
+//! The defaults for the film are those of the paper: the finite-length Reynolds equation
+//! with the full 2π (Sommerfeld) film on the 120 × 20 grid.
+
+use crate::film::{Cavitation, FilmKind, Grid};
+use crate::units::{self, Quantity, UnitError};
+use crate::{Bearing, Lubricant, Rotor, STANDARD_GRAVITY};
+use std::path::Path;
+use toml::{Table, Value};
+
+/// The film model of a case: which pressure model, which cavitation condition, which grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilmSpec {
+    pub kind: FilmKind,
+    pub cavitation: Cavitation,
+    /// The (θ, z) grid; used by the Reynolds solver (the analytic films ignore it except
+    /// where they report a pressure field).
+    pub grid: Grid,
+}
+
+impl Default for FilmSpec {
+    /// The paper's film: Reynolds equation, Sommerfeld (no cavitation), 120 × 20 grid.
+    fn default() -> Self {
+        FilmSpec {
+            kind: FilmKind::Reynolds,
+            cavitation: Cavitation::Sommerfeld,
+            grid: Grid::PAPER,
+        }
+    }
+}
+
+/// A complete, SI case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// A human-readable name.
+    pub name: String,
+    pub bearing: Bearing,
+    pub lubricant: Lubricant,
+    pub rotor: Rotor,
+    /// Spin speeds ω, rad/s; never empty in a validated case. The first is "the" speed.
+    pub speeds: Vec<f64>,
+    pub film: FilmSpec,
+}
+
+/// What can be wrong with a case file or a case.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CaseError {
+    /// The file could not be read.
+    #[error("cannot read case file `{path}`: {message}")]
+    Io { path: String, message: String },
+    /// The text is not TOML.
+    #[error("case is not valid TOML: {message}")]
+    Toml { message: String },
+    /// A key that the schema does not have (full dotted path).
+    #[error("unknown key `{key}`{} (allowed {}: {})", suggestion(.key), table_label(.key), allowed_keys(.key))]
+    UnknownKey { key: String },
+    /// A required field is absent.
+    #[error("missing required field `{field}`{}", missing_hint(.field))]
+    Missing { field: String },
+    /// A field has the wrong TOML type.
+    #[error("`{field}` has the wrong type: expected {expected}")]
+    WrongType {
+        field: String,
+        expected: &'static str,
+    },
+    /// A quantity string could not be read.
+    #[error("`{field}`: {error}")]
+    Unit { field: String, error: UnitError },
+    /// A number outside its physical range (value in SI).
+    #[error("{field} = {value}{} is out of range: must be {limit}", unit_suffix(.field))]
+    OutOfRange {
+        field: String,
+        value: f64,
+        limit: String,
+    },
+    /// Anything else that names a field: an unknown model name, a bad grid...
+    #[error("`{field}`: {message}")]
+    Invalid { field: String, message: String },
+}
+
+// --- the schema --------------------------------------------------------------------------
+
+const TOP_KEYS: &[&str] = &["name", "bearing", "lubricant", "rotor", "operation", "film"];
+const BEARING_KEYS: &[&str] = &["diameter", "radius", "length", "clearance"];
+const LUBRICANT_KEYS: &[&str] = &["viscosity", "density"];
+const ROTOR_KEYS: &[&str] = &["load", "mass"];
+const OPERATION_KEYS: &[&str] = &["speed"];
+const FILM_KEYS: &[&str] = &["model", "cavitation", "grid"];
+const GRID_KEYS: &[&str] = &["around", "along"];
+
+/// The keys allowed in the table that holds `key` (by its dotted parent path).
+fn keys_of_parent(key: &str) -> Option<(&'static str, &'static [&'static str])> {
+    let parent = key.rsplit_once('.').map(|(p, _)| p).unwrap_or("");
+    Some(match parent {
+        "" => ("at the top level", TOP_KEYS),
+        "bearing" => ("in [bearing]", BEARING_KEYS),
+        "lubricant" => ("in [lubricant]", LUBRICANT_KEYS),
+        "rotor" => ("in [rotor]", ROTOR_KEYS),
+        "operation" => ("in [operation]", OPERATION_KEYS),
+        "film" => ("in [film]", FILM_KEYS),
+        "film.grid" => ("in film.grid", GRID_KEYS),
+        _ => return None,
+    })
+}
+
+fn table_label(key: &str) -> &'static str {
+    keys_of_parent(key).map(|(l, _)| l).unwrap_or("here")
+}
+
+fn allowed_keys(key: &str) -> String {
+    keys_of_parent(key)
+        .map(|(_, k)| k.join(", "))
+        .unwrap_or_else(|| "none".to_string())
+}
+
+/// Levenshtein distance (chars), for "did you mean".
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != *cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+fn suggestion(key: &str) -> String {
+    let last = key.rsplit_once('.').map(|(_, k)| k).unwrap_or(key);
+    if last.chars().count() > 64 {
+        return String::new();
+    }
+    let Some((_, keys)) = keys_of_parent(key) else {
+        return String::new();
+    };
+    keys.iter()
+        .map(|k| (edit_distance(&last.to_lowercase(), k), *k))
+        .filter(|(d, _)| *d <= 2)
+        .min()
+        .map(|(_, k)| format!(" (did you mean `{k}`?)"))
+        .unwrap_or_default()
+}
+
+fn missing_hint(field: &str) -> &'static str {
+    match field {
+        "bearing" => ": the [bearing] table with diameter (or radius), length and clearance",
+        "bearing.diameter" => " (or `bearing.radius`), e.g. diameter = \"1 in\"",
+        "bearing.length" => ", e.g. length = \"1 in\"",
+        "bearing.clearance" => " (radial clearance), e.g. clearance = \"6.5 mil\"",
+        "lubricant" => ": the [lubricant] table with viscosity",
+        "lubricant.viscosity" => ", e.g. viscosity = \"25 cP\"",
+        "rotor" => ": the [rotor] table with load",
+        "rotor.load" => " (static load on the bearing), e.g. load = \"9.6 N\"",
+        _ => "",
+    }
+}
+
+/// The SI unit of a field, for messages (`operation.speed[3]` is a speed).
+fn unit_of(field: &str) -> &'static str {
+    let base = field.split('[').next().unwrap_or(field);
+    match base {
+        "bearing.radius" | "bearing.diameter" | "bearing.length" | "bearing.clearance" => "m",
+        "lubricant.viscosity" => "Pa·s",
+        "lubricant.density" => "kg/m³",
+        "rotor.load" => "N",
+        "rotor.mass" => "kg",
+        "operation.speed" => "rad/s",
+        _ => "",
+    }
+}
+
+fn unit_suffix(field: &str) -> String {
+    match unit_of(field) {
+        "" => String::new(),
+        u => format!(" {u}"),
+    }
+}
+
+fn expected_quantity(q: Quantity) -> &'static str {
+    match q {
+        Quantity::Length => "a length: a string with a unit such as \"6.5 mil\" or \"1 in\", or a number in m",
+        Quantity::Force => "a force: a string with a unit such as \"9.6 N\" or \"2 lbf\", or a number in N",
+        Quantity::Mass => "a mass: a string with a unit such as \"0.98 kg\", or a number in kg",
+        Quantity::Viscosity => "a viscosity: a string with a unit such as \"25 cP\" or \"0.025 Pa.s\", or a number in Pa·s",
+        Quantity::Density => "a density: a string with a unit such as \"870 kg/m^3\", or a number in kg/m³",
+        Quantity::Speed => "a speed: a string with a unit such as \"1000 rpm\", or a number in rad/s",
+    }
+}
+
+const EXPECTED_SPEED: &str =
+    "a speed (\"1000 rpm\"), a list string (\"1000, 2000 rpm\", \"500:8000:500 rpm\"), \
+     a number in rad/s, or an array of those";
+const EXPECTED_GRID: &str =
+    "a grid: a string \"120x20\", an array [120, 20] or a table { around = 120, along = 20 }";
+
+// --- reading the tree --------------------------------------------------------------------
+
+fn join(prefix: &str, key: &str) -> String {
+    if prefix.is_empty() {
+        key.to_string()
+    } else {
+        format!("{prefix}.{key}")
+    }
+}
+
+fn check_keys(table: &Table, prefix: &str, allowed: &[&str]) -> Result<(), CaseError> {
+    match table.keys().find(|k| !allowed.contains(&k.as_str())) {
+        Some(k) => Err(CaseError::UnknownKey {
+            key: join(prefix, k),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The sub-table `key` of `root`, checked against its allowed keys; `None` when absent.
+fn sub_table<'a>(
+    root: &'a Table,
+    key: &str,
+    allowed: &[&str],
+) -> Result<Option<&'a Table>, CaseError> {
+    match root.get(key) {
+        None => Ok(None),
+        Some(Value::Table(t)) => {
+            check_keys(t, key, allowed)?;
+            Ok(Some(t))
+        }
+        Some(_) => Err(CaseError::WrongType {
+            field: key.to_string(),
+            expected: "a table",
+        }),
+    }
+}
+
+fn finite(field: &str, value: f64) -> Result<f64, CaseError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(CaseError::OutOfRange {
+            field: field.to_string(),
+            value,
+            limit: "finite".to_string(),
+        })
+    }
+}
+
+/// One quantity from a TOML value: a string with a unit, or a bare (SI) number.
+fn quantity_value(field: &str, value: &Value, q: Quantity) -> Result<f64, CaseError> {
+    match value {
+        Value::String(s) => units::parse(s, q).map_err(|error| CaseError::Unit {
+            field: field.to_string(),
+            error,
+        }),
+        Value::Integer(i) => Ok(*i as f64),
+        Value::Float(f) => finite(field, *f),
+        _ => Err(CaseError::WrongType {
+            field: field.to_string(),
+            expected: expected_quantity(q),
+        }),
+    }
+}
+
+fn quantity(
+    table: Option<&Table>,
+    prefix: &str,
+    key: &str,
+    q: Quantity,
+) -> Result<Option<f64>, CaseError> {
+    match table.and_then(|t| t.get(key)) {
+        None => Ok(None),
+        Some(v) => quantity_value(&join(prefix, key), v, q).map(Some),
+    }
+}
+
+fn required(value: Option<f64>, field: &str) -> Result<f64, CaseError> {
+    value.ok_or_else(|| CaseError::Missing {
+        field: field.to_string(),
+    })
+}
+
+fn positive(field: &str, value: f64) -> Result<(), CaseError> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(CaseError::OutOfRange {
+            field: field.to_string(),
+            value,
+            limit: "> 0".to_string(),
+        })
+    }
+}
+
+fn speeds(value: Option<&Value>) -> Result<Vec<f64>, CaseError> {
+    const FIELD: &str = "operation.speed";
+    let unit_err = |field: String| move |error| CaseError::Unit { field, error };
+    let mut out = match value {
+        None => return Ok(vec![1000.0 * units::RPM]),
+        Some(Value::String(s)) => {
+            units::parse_list(s, Quantity::Speed).map_err(unit_err(FIELD.to_string()))?
+        }
+        Some(Value::Integer(i)) => vec![*i as f64],
+        Some(Value::Float(f)) => vec![finite(FIELD, *f)?],
+        Some(Value::Array(items)) => {
+            if items.is_empty() {
+                return Err(CaseError::Invalid {
+                    field: FIELD.to_string(),
+                    message: "the list of speeds is empty".to_string(),
+                });
+            }
+            let mut out = Vec::new();
+            for (i, item) in items.iter().enumerate() {
+                let field = format!("{FIELD}[{i}]");
+                match item {
+                    Value::String(s) => {
+                        out.extend(units::parse_list(s, Quantity::Speed).map_err(unit_err(field))?)
+                    }
+                    Value::Integer(_) | Value::Float(_) => {
+                        out.push(quantity_value(&field, item, Quantity::Speed)?)
+                    }
+                    _ => {
+                        return Err(CaseError::WrongType {
+                            field,
+                            expected: expected_quantity(Quantity::Speed),
+                        })
+                    }
+                }
+                if out.len() > units::MAX_LIST_LEN {
+                    break;
+                }
+            }
+            out
+        }
+        Some(_) => {
+            return Err(CaseError::WrongType {
+                field: FIELD.to_string(),
+                expected: EXPECTED_SPEED,
+            })
+        }
+    };
+    if out.len() > units::MAX_LIST_LEN {
+        out.truncate(units::MAX_LIST_LEN + 1);
+        return Err(CaseError::Invalid {
+            field: FIELD.to_string(),
+            message: format!("more than {} speeds", units::MAX_LIST_LEN),
+        });
+    }
+    Ok(out)
+}
+
+fn grid_count(field: &str, value: &Value) -> Result<usize, CaseError> {
+    match value {
+        Value::Integer(i) => usize::try_from(*i).map_err(|_| CaseError::Invalid {
+            field: field.to_string(),
+            message: format!("node count {i} must be a non-negative integer"),
+        }),
+        _ => Err(CaseError::WrongType {
+            field: field.to_string(),
+            expected: "an integer node count",
+        }),
+    }
+}
+
+fn grid(value: Option<&Value>) -> Result<Grid, CaseError> {
+    const FIELD: &str = "film.grid";
+    let invalid = |message: String| CaseError::Invalid {
+        field: FIELD.to_string(),
+        message,
+    };
+    let g = match value {
+        None => return Ok(Grid::PAPER),
+        Some(Value::String(s)) => return s.parse::<Grid>().map_err(invalid),
+        Some(Value::Array(items)) => {
+            if items.len() != 2 {
+                return Err(invalid(format!(
+                    "expected two node counts [around, along], got {} values",
+                    items.len()
+                )));
+            }
+            Grid {
+                around: grid_count("film.grid[0]", &items[0])?,
+                along: grid_count("film.grid[1]", &items[1])?,
+            }
+        }
+        Some(Value::Table(t)) => {
+            check_keys(t, FIELD, GRID_KEYS)?;
+            let get = |k: &str| {
+                let field = join(FIELD, k);
+                match t.get(k) {
+                    Some(v) => grid_count(&field, v),
+                    None => Err(CaseError::Missing { field }),
+                }
+            };
+            Grid {
+                around: get("around")?,
+                along: get("along")?,
+            }
+        }
+        Some(_) => {
+            return Err(CaseError::WrongType {
+                field: FIELD.to_string(),
+                expected: EXPECTED_GRID,
+            })
+        }
+    };
+    g.validate().map_err(|e| invalid(e.to_string()))?;
+    Ok(g)
+}
+
+fn name_of<T: std::str::FromStr<Err = String>>(
+    table: Option<&Table>,
+    key: &str,
+    expected: &'static str,
+    default: T,
+) -> Result<T, CaseError> {
+    let field = join("film", key);
+    match table.and_then(|t| t.get(key)) {
+        None => Ok(default),
+        Some(Value::String(s)) => s
+            .parse()
+            .map_err(|message| CaseError::Invalid { field, message }),
+        Some(_) => Err(CaseError::WrongType { field, expected }),
+    }
+}
+
+/// `v` rounded to `digits` significant digits, for messages and comments.
+fn sig(v: f64, digits: usize) -> String {
+    let rounded: f64 = format!("{:.*e}", digits.saturating_sub(1), v)
+        .parse()
+        .unwrap_or(v);
+    units::format_number(rounded)
+}
+
+impl Case {
+    /// The Bently Nevada RK2000 rotor kit of the paper's Table 1: c = 6.5 mil, D = L = 1 in,
+    /// W = 9.6 N, ρ = 870 kg/m³, μ = 0.025 Pa·s; journal mass m = W/g; 1000 rpm; the
+    /// Reynolds film with the full 2π (Sommerfeld) film — the paper's CFD had no cavitation —
+    /// on the paper's 120 × 20 grid.
+    pub fn rk2000() -> Case {
+        let load = 9.6;
+        Case {
+            name: "RK2000 (Bently Nevada rotor kit, paper Table 1)".to_string(),
+            bearing: Bearing {
+                radius: 1.0 * units::INCH / 2.0,
+                length: 1.0 * units::INCH,
+                clearance: 6.5 * units::MIL,
+            },
+            lubricant: Lubricant {
+                viscosity: 0.025,
+                density: 870.0,
+            },
+            rotor: Rotor {
+                load,
+                mass: load / STANDARD_GRAVITY,
+            },
+            speeds: vec![1000.0 * units::RPM],
+            film: FilmSpec::default(),
+        }
+    }
+
+    /// Parses and validates a case from TOML text (schema in the [module docs](self)).
+    /// A missing `name` becomes `"case"`.
+    pub fn from_toml_str(text: &str) -> Result<Case, CaseError> {
+        Self::parse_with_default_name(text, "case")
+    }
+
+    /// Reads, parses and validates a case file. A missing `name` becomes the file stem.
+    pub fn from_file(path: &Path) -> Result<Case, CaseError> {
+        let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "case".to_string());
+        Self::parse_with_default_name(&text, &stem)
+    }
+
+    fn parse_with_default_name(text: &str, default_name: &str) -> Result<Case, CaseError> {
+        let root: Table = toml::from_str(text).map_err(|e: toml::de::Error| CaseError::Toml {
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        check_keys(&root, "", TOP_KEYS)?;
+
+        let name = match root.get("name") {
+            None => default_name.to_string(),
+            Some(Value::String(s)) => s.clone(),
+            Some(_) => {
+                return Err(CaseError::WrongType {
+                    field: "name".to_string(),
+                    expected: "a string",
+                })
+            }
+        };
+
+        let bearing = sub_table(&root, "bearing", BEARING_KEYS)?;
+        let lubricant = sub_table(&root, "lubricant", LUBRICANT_KEYS)?;
+        let rotor = sub_table(&root, "rotor", ROTOR_KEYS)?;
+        let operation = sub_table(&root, "operation", OPERATION_KEYS)?;
+        let film = sub_table(&root, "film", FILM_KEYS)?;
+
+        // Bearing: exactly one of diameter / radius; each checked under its own name.
+        let diameter = quantity(bearing, "bearing", "diameter", Quantity::Length)?;
+        let radius = quantity(bearing, "bearing", "radius", Quantity::Length)?;
+        let radius = match (diameter, radius) {
+            (Some(_), Some(_)) => {
+                return Err(CaseError::Invalid {
+                    field: "bearing.diameter".to_string(),
+                    message: "give bearing.diameter or bearing.radius, not both".to_string(),
+                })
+            }
+            (Some(d), None) => {
+                positive("bearing.diameter", d)?;
+                d / 2.0
+            }
+            (None, Some(r)) => r,
+            (None, None) => {
+                return Err(CaseError::Missing {
+                    field: "bearing.diameter".to_string(),
+                })
+            }
+        };
+        let length = required(
+            quantity(bearing, "bearing", "length", Quantity::Length)?,
+            "bearing.length",
+        )?;
+        let clearance = required(
+            quantity(bearing, "bearing", "clearance", Quantity::Length)?,
+            "bearing.clearance",
+        )?;
+
+        let viscosity = required(
+            quantity(lubricant, "lubricant", "viscosity", Quantity::Viscosity)?,
+            "lubricant.viscosity",
+        )?;
+        let density =
+            quantity(lubricant, "lubricant", "density", Quantity::Density)?.unwrap_or(870.0);
+
+        let load = required(
+            quantity(rotor, "rotor", "load", Quantity::Force)?,
+            "rotor.load",
+        )?;
+        // Check the load before it makes a default mass.
+        positive("rotor.load", load)?;
+        let mass =
+            quantity(rotor, "rotor", "mass", Quantity::Mass)?.unwrap_or(load / STANDARD_GRAVITY);
+
+        let speeds = speeds(operation.and_then(|t| t.get("speed")))?;
+
+        let film = FilmSpec {
+            kind: name_of(
+                film,
+                "model",
+                "a string: reynolds, short, long or harmonic",
+                FilmKind::Reynolds,
+            )?,
+            cavitation: name_of(
+                film,
+                "cavitation",
+                "a string: sommerfeld, gumbel or reynolds",
+                Cavitation::Sommerfeld,
+            )?,
+            grid: grid(film.and_then(|t| t.get("grid")))?,
+        };
+
+        let case = Case {
+            name,
+            bearing: Bearing {
+                radius,
+                length,
+                clearance,
+            },
+            lubricant: Lubricant { viscosity, density },
+            rotor: Rotor { load, mass },
+            speeds,
+            film,
+        };
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// Writes the case as TOML, SI numbers with their unit strings, with full precision so
+    /// that [`Case::from_toml_str`] gives back an equal case (for any case that validates).
+    pub fn to_toml_string(&self) -> String {
+        let len = |v| units::format_si(v, Quantity::Length);
+        let quoted = |s: String| Value::String(s).to_string();
+        let speed = if self.speeds.len() == 1 {
+            quoted(units::format_si(self.speeds[0], Quantity::Speed))
+        } else {
+            let items: Vec<String> = self
+                .speeds
+                .iter()
+                .map(|&w| quoted(units::format_si(w, Quantity::Speed)))
+                .collect();
+            format!("[{}]", items.join(", "))
+        };
+        let rpm: Vec<String> = self
+            .speeds
+            .iter()
+            .take(8)
+            .map(|w| sig(w / units::RPM, 9))
+            .collect();
+        let more = if self.speeds.len() > 8 { ", ..." } else { "" };
+        format!(
+            "# whirl case, SI values\n\
+             name = {name}\n\
+             \n\
+             [bearing]\n\
+             radius = {radius}\n\
+             length = {length}\n\
+             clearance = {clearance}\n\
+             \n\
+             [lubricant]\n\
+             viscosity = {viscosity}\n\
+             density = {density}\n\
+             \n\
+             [rotor]\n\
+             load = {load}\n\
+             mass = {mass}\n\
+             \n\
+             [operation]\n\
+             # {rpm}{more} rpm\n\
+             speed = {speed}\n\
+             \n\
+             [film]\n\
+             model = {model}\n\
+             cavitation = {cavitation}\n\
+             grid = {grid}\n",
+            name = quoted(self.name.clone()),
+            radius = quoted(len(self.bearing.radius)),
+            length = quoted(len(self.bearing.length)),
+            clearance = quoted(len(self.bearing.clearance)),
+            viscosity = quoted(units::format_si(
+                self.lubricant.viscosity,
+                Quantity::Viscosity
+            )),
+            density = quoted(units::format_si(self.lubricant.density, Quantity::Density)),
+            load = quoted(units::format_si(self.rotor.load, Quantity::Force)),
+            mass = quoted(units::format_si(self.rotor.mass, Quantity::Mass)),
+            rpm = rpm.join(", "),
+            model = quoted(self.film.kind.name().to_string()),
+            cavitation = quoted(self.film.cavitation.name().to_string()),
+            grid = quoted(self.film.grid.to_string()),
+        )
+    }
+
+    /// Checks every limit of the [module docs](self) and returns the first violation, with
+    /// the dotted field name. Run after any programmatic change (the CLI's overrides).
+    pub fn validate(&self) -> Result<(), CaseError> {
+        let b = &self.bearing;
+        positive("bearing.radius", b.radius)?;
+        positive("bearing.length", b.length)?;
+        positive("bearing.clearance", b.clearance)?;
+        if b.clearance >= b.radius / 10.0 {
+            return Err(CaseError::OutOfRange {
+                field: "bearing.clearance".to_string(),
+                value: b.clearance,
+                limit: format!(
+                    "< R/10 = {} m (clearance must be < R/10 for the thin-film Reynolds equation)",
+                    sig(b.radius / 10.0, 6)
+                ),
+            });
+        }
+        positive("lubricant.viscosity", self.lubricant.viscosity)?;
+        positive("lubricant.density", self.lubricant.density)?;
+        positive("rotor.load", self.rotor.load)?;
+        positive("rotor.mass", self.rotor.mass)?;
+        match self.speeds.as_slice() {
+            [] => {
+                return Err(CaseError::Invalid {
+                    field: "operation.speed".to_string(),
+                    message: "at least one speed is required".to_string(),
+                })
+            }
+            [w] => positive("operation.speed", *w)?,
+            many => {
+                for (i, w) in many.iter().enumerate() {
+                    positive(&format!("operation.speed[{i}]"), *w)?;
+                }
+            }
+        }
+        self.film.grid.validate().map_err(|e| CaseError::Invalid {
+            field: "film.grid".to_string(),
+            message: e.to_string(),
+        })?;
+        Ok(())
+    }
+
+    /// The first (or only) speed, rad/s. Panics if `speeds` is empty, which a validated case
+    /// never is.
+    pub fn speed(&self) -> f64 {
+        self.speeds[0]
+    }
+}

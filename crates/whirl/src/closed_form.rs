@@ -28,20 +28,29 @@ pub struct ClosedFormCoefficients {
 pub fn short_pi_statics(eps: f64, l_over_d: f64) -> ClosedFormStatics {
     let q = 1.0 - eps * eps;
     let s_ld2 = q * q / (PI * eps * (PI * PI * q + 16.0 * eps * eps).sqrt());
-    ClosedFormStatics { sommerfeld: s_ld2 / (l_over_d * l_over_d), attitude: (PI * q.sqrt()).atan2(4.0 * eps) }
+    ClosedFormStatics {
+        sommerfeld: s_ld2 / (l_over_d * l_over_d),
+        attitude: (PI * q.sqrt()).atan2(4.0 * eps),
+    }
 }
 
 /// Short bearing, 2π film: `S (L/D)² = (1−ε²)^{3/2} / (2π² ε)`, φ = 90°.
 pub fn short_two_pi_statics(eps: f64, l_over_d: f64) -> ClosedFormStatics {
     let q = 1.0 - eps * eps;
-    ClosedFormStatics { sommerfeld: q.powf(1.5) / (2.0 * PI * PI * eps) / (l_over_d * l_over_d), attitude: PI / 2.0 }
+    ClosedFormStatics {
+        sommerfeld: q.powf(1.5) / (2.0 * PI * PI * eps) / (l_over_d * l_over_d),
+        attitude: PI / 2.0,
+    }
 }
 
 /// Long bearing, 2π film: `W = 12π μ ω R³ L ε / (c² (2+ε²) √(1−ε²))`, φ = 90°, so
 /// `S = (2+ε²) √(1−ε²) / (12 π² ε)` (L/D drops out).
 pub fn long_two_pi_statics(eps: f64) -> ClosedFormStatics {
     let q = 1.0 - eps * eps;
-    ClosedFormStatics { sommerfeld: (2.0 + eps * eps) * q.sqrt() / (12.0 * PI * PI * eps), attitude: PI / 2.0 }
+    ClosedFormStatics {
+        sommerfeld: (2.0 + eps * eps) * q.sqrt() / (12.0 * PI * PI * eps),
+        attitude: PI / 2.0,
+    }
 }
 
 /// Long bearing, π film: `W/L = 6 μ ω R (R/c)² ε √(π² − ε²(π² − 4)) / ((2+ε²)(1−ε²))`,
@@ -50,7 +59,10 @@ pub fn long_pi_statics(eps: f64) -> ClosedFormStatics {
     let q = 1.0 - eps * eps;
     // W = 6 μ ω R L (R/c)² g(ε); S = (R/c)² μ N L D / W = 2R (R/c)² μ (ω/2π) L / W.
     let g = eps * (PI * PI - eps * eps * (PI * PI - 4.0)).sqrt() / ((2.0 + eps * eps) * q);
-    ClosedFormStatics { sommerfeld: 2.0 / (2.0 * PI * 6.0 * g), attitude: (PI * q.sqrt()).atan2(2.0 * eps) }
+    ClosedFormStatics {
+        sommerfeld: 2.0 / (2.0 * PI * 6.0 * g),
+        attitude: (PI * q.sqrt()).atan2(2.0 * eps),
+    }
 }
 
 /// Short bearing, π film, from Friswell et al., *Dynamics of Rotating Machines* (2010) §5.5,
@@ -80,7 +92,10 @@ pub fn short_pi_coefficients(eps: f64) -> ClosedFormCoefficients {
 pub fn short_two_pi_coefficients(eps: f64) -> ClosedFormCoefficients {
     let q = 1.0 - eps * eps;
     let kxy = (1.0 + 2.0 * eps * eps) / (eps * q);
-    ClosedFormCoefficients { stiffness: [[0.0, kxy], [-1.0 / eps, 0.0]], damping: [[2.0 / eps, 0.0], [0.0, 2.0 * kxy]] }
+    ClosedFormCoefficients {
+        stiffness: [[0.0, kxy], [-1.0 / eps, 0.0]],
+        damping: [[2.0 / eps, 0.0], [0.0, 2.0 * kxy]],
+    }
 }
 
 /// Long bearing, 2π film: `K_xy = (2 − ε² + 2ε⁴)/(ε(2+ε²)(1−ε²))`, `K_yx = −1/ε`,
@@ -89,7 +104,10 @@ pub fn long_two_pi_coefficients(eps: f64) -> ClosedFormCoefficients {
     let e2 = eps * eps;
     let q = 1.0 - e2;
     ClosedFormCoefficients {
-        stiffness: [[0.0, (2.0 - e2 + 2.0 * e2 * e2) / (eps * (2.0 + e2) * q)], [-1.0 / eps, 0.0]],
+        stiffness: [
+            [0.0, (2.0 - e2 + 2.0 * e2 * e2) / (eps * (2.0 + e2) * q)],
+            [-1.0 / eps, 0.0],
+        ],
         damping: [[2.0 / eps, 0.0], [0.0, (2.0 + e2) / (eps * q)]],
     }
 }

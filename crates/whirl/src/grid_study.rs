@@ -27,8 +27,16 @@ pub enum Refine {
 impl Refine {
     /// The grid with the chosen spacing(s) halved.
     pub fn refine(self, g: Grid) -> Grid {
-        let around = if self == Refine::Along { g.around } else { 2 * g.around };
-        let along = if self == Refine::Around { g.along } else { 2 * g.along - 1 };
+        let around = if self == Refine::Along {
+            g.around
+        } else {
+            2 * g.around
+        };
+        let along = if self == Refine::Around {
+            g.along
+        } else {
+            2 * g.along - 1
+        };
         Grid { around, along }
     }
 }
@@ -57,7 +65,11 @@ impl Convergence {
     pub fn from_three(f1: f64, f2: f64, f3: f64) -> Convergence {
         let observed_order = ((f1 - f2) / (f2 - f3)).abs().log2();
         let extrapolated = f3 + (f3 - f2) / (2f64.powf(observed_order) - 1.0);
-        Convergence { observed_order, extrapolated, error_estimate: (extrapolated - f3).abs() }
+        Convergence {
+            observed_order,
+            extrapolated,
+            error_estimate: (extrapolated - f3).abs(),
+        }
     }
 }
 
@@ -95,10 +107,21 @@ pub fn grid_study(
             let mut f = film::build(FilmKind::Reynolds, cavitation, bearing, lubricant, grid)?;
             let load = f.force(&state, omega)?.magnitude();
             let (max_pressure, _) = f.pressure(&state, omega)?.max();
-            Ok(GridLevel { grid, load, max_pressure })
+            Ok(GridLevel {
+                grid,
+                load,
+                max_pressure,
+            })
         })
         .collect::<Result<Vec<_>, FilmError>>()?;
     let n = levels.len();
-    let three = |q: fn(&GridLevel) -> f64| Convergence::from_three(q(&levels[n - 3]), q(&levels[n - 2]), q(&levels[n - 1]));
-    Ok(GridStudy { refine, load: three(|l| l.load), max_pressure: three(|l| l.max_pressure), levels })
+    let three = |q: fn(&GridLevel) -> f64| {
+        Convergence::from_three(q(&levels[n - 3]), q(&levels[n - 2]), q(&levels[n - 1]))
+    };
+    Ok(GridStudy {
+        refine,
+        load: three(|l| l.load),
+        max_pressure: three(|l| l.max_pressure),
+        levels,
+    })
 }

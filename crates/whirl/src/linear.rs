@@ -45,7 +45,9 @@ pub struct Perturbation {
 
 impl Default for Perturbation {
     fn default() -> Self {
-        Self { relative_step: 1e-4 }
+        Self {
+            relative_step: 1e-4,
+        }
     }
 }
 

@@ -92,8 +92,15 @@ mod tests {
 
     #[test]
     fn sommerfeld_number_by_hand() {
-        let b = Bearing { radius: 0.05, length: 0.1, clearance: 5e-5 };
-        let l = Lubricant { viscosity: 0.01, density: 870.0 };
+        let b = Bearing {
+            radius: 0.05,
+            length: 0.1,
+            clearance: 5e-5,
+        };
+        let l = Lubricant {
+            viscosity: 0.01,
+            density: 870.0,
+        };
         // (R/c)² = 1e6, N = 10 rev/s, P = 1000 / (0.1·0.1) = 1e5 Pa → S = 1e6·0.01·10/1e5 = 1.
         let s = sommerfeld_number(&b, &l, 1000.0, 10.0 * std::f64::consts::TAU);
         assert!((s - 1.0).abs() < 1e-12);

@@ -72,8 +72,14 @@ pub enum StaticsError {
     BadLoad { load: f64 },
     #[error("eccentricity ratio must be in (0, 1), got {eccentricity}")]
     BadEccentricity { eccentricity: f64 },
-    #[error("load {load} N exceeds what the film carries at ε = {max_eccentricity} ({capacity} N)")]
-    LoadTooLarge { load: f64, capacity: f64, max_eccentricity: f64 },
+    #[error(
+        "load {load} N exceeds what the film carries at ε = {max_eccentricity} ({capacity} N)"
+    )]
+    LoadTooLarge {
+        load: f64,
+        capacity: f64,
+        max_eccentricity: f64,
+    },
     #[error("equilibrium did not converge in {iterations} iterations (|F + W| = {residual} N)")]
     NotConverged { iterations: usize, residual: f64 },
 }
@@ -89,7 +95,11 @@ pub struct EquilibriumSolver {
 
 impl Default for EquilibriumSolver {
     fn default() -> Self {
-        Self { tolerance: 1e-10, max_iterations: 50, perturbation: Perturbation::default() }
+        Self {
+            tolerance: 1e-10,
+            max_iterations: 50,
+            perturbation: Perturbation::default(),
+        }
     }
 }
 
@@ -126,12 +136,16 @@ impl EquilibriumSolver {
         }
         let c = bearing.clearance;
         let magnitude = |film: &mut dyn FilmModel, eps: f64| -> Result<f64, FilmError> {
-            Ok(film.force(&JournalState::at(eps * c, 0.0), omega)?.magnitude())
+            Ok(film
+                .force(&JournalState::at(eps * c, 0.0), omega)?
+                .magnitude())
         };
         // Stage 1: |F(ε, 0)| = W in t = ln(ε/(1−ε)).
         let logit = |e: f64| (e / (1.0 - e)).ln();
         let inv = |t: f64| 1.0 / (1.0 + (-t).exp());
-        let g = |film: &mut dyn FilmModel, t: f64| -> Result<f64, FilmError> { Ok(magnitude(film, inv(t))?.ln() - w.ln()) };
+        let g = |film: &mut dyn FilmModel, t: f64| -> Result<f64, FilmError> {
+            Ok(magnitude(film, inv(t))?.ln() - w.ln())
+        };
         let (mut a, mut b) = (logit(1e-6), logit(MAX_ECCENTRICITY_RATIO));
         let (mut ga, mut gb) = (g(film, a)?, g(film, b)?);
         if gb < 0.0 {
@@ -180,13 +194,22 @@ impl EquilibriumSolver {
         let mut iterations = 0;
         while r[0].hypot(r[1]) > self.tolerance * w {
             if iterations == self.max_iterations {
-                return Err(StaticsError::NotConverged { iterations, residual: r[0].hypot(r[1]) });
+                return Err(StaticsError::NotConverged {
+                    iterations,
+                    residual: r[0].hypot(r[1]),
+                });
             }
             iterations += 1;
-            let k = self.perturbation.coefficients(film, &JournalState::at(q[0], q[1]), omega)?.stiffness;
+            let k = self
+                .perturbation
+                .coefficients(film, &JournalState::at(q[0], q[1]), omega)?
+                .stiffness;
             // J = −K; Newton: J Δq = −r → K Δq = r.
             let det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
-            let dq = [(k[1][1] * r[0] - k[0][1] * r[1]) / det, (-k[1][0] * r[0] + k[0][0] * r[1]) / det];
+            let dq = [
+                (k[1][1] * r[0] - k[0][1] * r[1]) / det,
+                (-k[1][0] * r[0] + k[0][0] * r[1]) / det,
+            ];
             let mut lambda = 1.0;
             let norm = r[0].hypot(r[1]);
             loop {
@@ -202,7 +225,10 @@ impl EquilibriumSolver {
                 }
                 lambda *= 0.5;
                 if lambda < 1e-6 {
-                    return Err(StaticsError::NotConverged { iterations, residual: norm });
+                    return Err(StaticsError::NotConverged {
+                        iterations,
+                        residual: norm,
+                    });
                 }
             }
         }

@@ -26,20 +26,37 @@ fn report(
     with_coefficients: bool,
 ) -> Result<OperatingReport, FilmError> {
     if !with_coefficients {
-        return Ok(OperatingReport { point, coefficients: None, coefficients_nd: None });
+        return Ok(OperatingReport {
+            point,
+            coefficients: None,
+            coefficients_nd: None,
+        });
     }
     let k = Perturbation::default().coefficients(film, &point.state(), point.omega)?;
     let nd = k.nondimensional(case.bearing.clearance, point.omega, point.load);
-    Ok(OperatingReport { point, coefficients: Some(k), coefficients_nd: Some(nd) })
+    Ok(OperatingReport {
+        point,
+        coefficients: Some(k),
+        coefficients_nd: Some(nd),
+    })
 }
 
 /// The static equilibrium under the case's load at each of its speeds.
-pub fn equilibria(case: &Case, with_coefficients: bool) -> Vec<Result<OperatingReport, StaticsError>> {
+pub fn equilibria(
+    case: &Case,
+    with_coefficients: bool,
+) -> Vec<Result<OperatingReport, StaticsError>> {
     case.speeds
         .par_iter()
         .map(|&omega| {
             let spec = &case.film;
-            let mut film = film::build(spec.kind, spec.cavitation, &case.bearing, &case.lubricant, spec.grid)?;
+            let mut film = film::build(
+                spec.kind,
+                spec.cavitation,
+                &case.bearing,
+                &case.lubricant,
+                spec.grid,
+            )?;
             let point = EquilibriumSolver::default().solve(
                 film.as_mut(),
                 &case.bearing,
@@ -64,9 +81,21 @@ pub fn at_eccentricities(
         .par_iter()
         .map(|&eps| {
             let spec = &case.film;
-            let mut film = film::build(spec.kind, spec.cavitation, &case.bearing, &case.lubricant, spec.grid)?;
-            let point =
-                at_eccentricity(film.as_mut(), &case.bearing, &case.lubricant, eps, case.rotor.load_vector(), omega)?;
+            let mut film = film::build(
+                spec.kind,
+                spec.cavitation,
+                &case.bearing,
+                &case.lubricant,
+                spec.grid,
+            )?;
+            let point = at_eccentricity(
+                film.as_mut(),
+                &case.bearing,
+                &case.lubricant,
+                eps,
+                case.rotor.load_vector(),
+                omega,
+            )?;
             Ok(report(film.as_mut(), case, point, with_coefficients)?)
         })
         .collect()

@@ -85,12 +85,23 @@ impl AnalyticFilm {
             (_, Cavitation::Gumbel) | (Approximation::Short, Cavitation::Reynolds) => true,
             (a, Cavitation::Reynolds) => {
                 return Err(FilmError::UnsupportedCavitation {
-                    model: if a == Approximation::Long { "long" } else { "harmonic" },
+                    model: if a == Approximation::Long {
+                        "long"
+                    } else {
+                        "harmonic"
+                    },
                     cavitation: "reynolds",
                 })
             }
         };
-        Ok(Self { approximation, pi_film, bearing: *bearing, viscosity: lubricant.viscosity, grid, solves: 0 })
+        Ok(Self {
+            approximation,
+            pi_film,
+            bearing: *bearing,
+            viscosity: lubricant.viscosity,
+            grid,
+            solves: 0,
+        })
     }
 
     /// Half-length Λ = L/(2R).
@@ -105,8 +116,14 @@ impl AnalyticFilm {
         let eps = loc.eccentricity;
         let eps_omega = omega * eps - 2.0 * loc.eccentricity_times_whirl;
         let h = 1.0 - eps * c;
-        let short = || 3.0 * (zeta * zeta - lam * lam) * (eps_omega * s - 2.0 * loc.eccentricity_rate * c) / (h * h * h);
-        let long = || 6.0 * (2.0 - eps * c) * (loc.eccentricity_rate * c - eps_omega * s / (2.0 + eps * eps)) / (h * h);
+        let short = || {
+            3.0 * (zeta * zeta - lam * lam) * (eps_omega * s - 2.0 * loc.eccentricity_rate * c)
+                / (h * h * h)
+        };
+        let long = || {
+            6.0 * (2.0 - eps * c) * (loc.eccentricity_rate * c - eps_omega * s / (2.0 + eps * eps))
+                / (h * h)
+        };
         let p = match self.approximation {
             Approximation::Short => short(),
             Approximation::Long => long(),
@@ -170,7 +187,9 @@ impl AnalyticFilm {
             if hi - lo < 1e-15 {
                 continue;
             }
-            let panels = ((hi - lo) / std::f64::consts::TAU * panels_per_turn).ceil().max(1.0) as usize;
+            let panels = ((hi - lo) / std::f64::consts::TAU * panels_per_turn)
+                .ceil()
+                .max(1.0) as usize;
             let width = (hi - lo) / panels as f64;
             for panel in 0..panels {
                 let mid = lo + (panel as f64 + 0.5) * width;
@@ -209,7 +228,10 @@ impl FilmModel for AnalyticFilm {
         let (ir, it) = self.integrals(&loc, omega);
         let s = self.force_scale();
         let (er, et) = (loc.radial(), loc.tangential());
-        Ok(FilmForce { fx: -s * (ir * er[0] + it * et[0]), fy: -s * (ir * er[1] + it * et[1]) })
+        Ok(FilmForce {
+            fx: -s * (ir * er[0] + it * et[0]),
+            fy: -s * (ir * er[1] + it * et[1]),
+        })
     }
 
     fn pressure(&mut self, state: &JournalState, omega: f64) -> Result<PressureField, FilmError> {
@@ -218,8 +240,12 @@ impl FilmModel for AnalyticFilm {
         let loc = LineOfCentres::from_state(state, self.bearing.clearance);
         let (n, m) = (self.grid.around, self.grid.along);
         let b = &self.bearing;
-        let theta: Vec<f64> = (0..n).map(|i| i as f64 * std::f64::consts::TAU / n as f64).collect();
-        let z: Vec<f64> = (0..m).map(|j| -0.5 * b.length + b.length * j as f64 / (m - 1) as f64).collect();
+        let theta: Vec<f64> = (0..n)
+            .map(|i| i as f64 * std::f64::consts::TAU / n as f64)
+            .collect();
+        let z: Vec<f64> = (0..m)
+            .map(|j| -0.5 * b.length + b.length * j as f64 / (m - 1) as f64)
+            .collect();
         let scale = self.viscosity * (b.radius / b.clearance).powi(2);
         let mut p = Vec::with_capacity(n * m);
         for &t in &theta {

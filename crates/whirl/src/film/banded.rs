@@ -23,7 +23,11 @@ pub(crate) struct BandedCholesky {
 impl BandedCholesky {
     /// A zero matrix of order `n` and half-bandwidth `b`.
     pub(crate) fn new(n: usize, b: usize) -> Self {
-        Self { n, b, data: vec![0.0; n * (b + 1)] }
+        Self {
+            n,
+            b,
+            data: vec![0.0; n * (b + 1)],
+        }
     }
 
     pub(crate) fn clear(&mut self) {
@@ -103,7 +107,11 @@ mod tests {
         for i in 0..n {
             for d in 0..=b.min(i) {
                 let j = i - d;
-                let v = if d == 0 { 10.0 + i as f64 } else { -1.0 / (1.0 + d as f64 + 0.1 * i as f64) };
+                let v = if d == 0 {
+                    10.0 + i as f64
+                } else {
+                    -1.0 / (1.0 + d as f64 + 0.1 * i as f64)
+                };
                 dense[i][j] = v;
                 dense[j][i] = v;
                 m.add(i, j, v);
@@ -111,7 +119,9 @@ mod tests {
         }
         m.factorize().unwrap();
         let x_true: Vec<f64> = (0..n).map(|i| (i as f64).sin() + 0.5).collect();
-        let mut r: Vec<f64> = (0..n).map(|i| (0..n).map(|j| dense[i][j] * x_true[j]).sum()).collect();
+        let mut r: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| dense[i][j] * x_true[j]).sum())
+            .collect();
         m.solve(&mut r);
         for i in 0..n {
             assert!((r[i] - x_true[i]).abs() < 1e-13);
@@ -124,6 +134,9 @@ mod tests {
         m.add(0, 0, 1.0);
         m.add(1, 0, 2.0);
         m.add(1, 1, 1.0);
-        assert!(matches!(m.factorize(), Err(FilmError::NotPositiveDefinite { row: 1, .. })));
+        assert!(matches!(
+            m.factorize(),
+            Err(FilmError::NotPositiveDefinite { row: 1, .. })
+        ));
     }
 }

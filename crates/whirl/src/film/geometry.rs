@@ -35,13 +35,18 @@ impl LineOfCentres {
                 eccentricity: e / clearance,
                 angle: state.y.atan2(state.x),
                 eccentricity_rate: (state.x * state.vx + state.y * state.vy) / (clearance * e),
-                eccentricity_times_whirl: (state.x * state.vy - state.y * state.vx) / (clearance * e),
+                eccentricity_times_whirl: (state.x * state.vy - state.y * state.vx)
+                    / (clearance * e),
             }
         } else {
             let v = state.vx.hypot(state.vy);
             LineOfCentres {
                 eccentricity: e / clearance,
-                angle: if v > 0.0 { state.vy.atan2(state.vx) } else { 0.0 },
+                angle: if v > 0.0 {
+                    state.vy.atan2(state.vx)
+                } else {
+                    0.0
+                },
                 eccentricity_rate: v / clearance,
                 eccentricity_times_whirl: 0.0,
             }

@@ -26,10 +26,10 @@
 //! which stays valid for ω = 0 (pure squeeze), and `F = −μ (R/c)² R² ∫∫ P (cos θ, sin θ) dθ dZ`.
 
 pub mod analytic;
+mod banded;
 pub mod geometry;
 pub mod pressure;
 pub mod reynolds;
-mod banded;
 mod separable;
 
 pub use pressure::PressureField;
@@ -53,7 +53,12 @@ pub enum FilmKind {
 
 impl FilmKind {
     /// Every kind, in the order the CLI lists them.
-    pub const ALL: [FilmKind; 4] = [FilmKind::Reynolds, FilmKind::Short, FilmKind::Long, FilmKind::Harmonic];
+    pub const ALL: [FilmKind; 4] = [
+        FilmKind::Reynolds,
+        FilmKind::Short,
+        FilmKind::Long,
+        FilmKind::Harmonic,
+    ];
     /// The lowercase name used in TOML and on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -71,7 +76,9 @@ impl std::str::FromStr for FilmKind {
         FilmKind::ALL
             .into_iter()
             .find(|k| k.name() == s.trim().to_ascii_lowercase())
-            .ok_or_else(|| format!("unknown film model `{s}` (expected reynolds, short, long or harmonic)"))
+            .ok_or_else(|| {
+                format!("unknown film model `{s}` (expected reynolds, short, long or harmonic)")
+            })
     }
 }
 
@@ -90,7 +97,11 @@ pub enum Cavitation {
 
 impl Cavitation {
     /// Every condition, in the order the CLI lists them.
-    pub const ALL: [Cavitation; 3] = [Cavitation::Sommerfeld, Cavitation::Gumbel, Cavitation::Reynolds];
+    pub const ALL: [Cavitation; 3] = [
+        Cavitation::Sommerfeld,
+        Cavitation::Gumbel,
+        Cavitation::Reynolds,
+    ];
     /// The lowercase name used in TOML and on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -107,7 +118,9 @@ impl std::str::FromStr for Cavitation {
         Cavitation::ALL
             .into_iter()
             .find(|k| k.name() == s.trim().to_ascii_lowercase())
-            .ok_or_else(|| format!("unknown cavitation model `{s}` (expected sommerfeld, gumbel or reynolds)"))
+            .ok_or_else(|| {
+                format!("unknown cavitation model `{s}` (expected sommerfeld, gumbel or reynolds)")
+            })
     }
 }
 
@@ -121,7 +134,10 @@ pub struct Grid {
 
 impl Grid {
     /// The paper's CFD grid: 120 divisions around, 20 along.
-    pub const PAPER: Grid = Grid { around: 120, along: 20 };
+    pub const PAPER: Grid = Grid {
+        around: 120,
+        along: 20,
+    };
     /// Fewest nodes around the circumference.
     pub const MIN_AROUND: usize = 8;
     /// Fewest nodes along the length (ends included).
@@ -135,7 +151,10 @@ impl Grid {
             || self.along < Self::MIN_ALONG
             || self.around.saturating_mul(self.along) > Self::MAX_NODES
         {
-            return Err(FilmError::BadGrid { around: self.around, along: self.along });
+            return Err(FilmError::BadGrid {
+                around: self.around,
+                along: self.along,
+            });
         }
         Ok(())
     }
@@ -178,7 +197,10 @@ pub enum FilmError {
     )]
     BadGrid { around: usize, along: usize },
     #[error("the {model} film has no closed form with {cavitation} cavitation; use sommerfeld (2π film) or gumbel (π film)")]
-    UnsupportedCavitation { model: &'static str, cavitation: &'static str },
+    UnsupportedCavitation {
+        model: &'static str,
+        cavitation: &'static str,
+    },
     #[error("cavitation (Swift–Stieber) active set did not settle in {iterations} iterations")]
     CavitationNotConverged { iterations: usize },
     #[error("film matrix lost positive definiteness at row {row} (pivot {pivot})")]
@@ -205,9 +227,18 @@ pub trait FilmModel: Send {
 }
 
 /// Checks a state before a film is asked for its force.
-pub(crate) fn check_state(state: &JournalState, omega: f64, clearance: f64) -> Result<(), FilmError> {
+pub(crate) fn check_state(
+    state: &JournalState,
+    omega: f64,
+    clearance: f64,
+) -> Result<(), FilmError> {
     if !state.is_finite() {
-        return Err(FilmError::NonFiniteState { x: state.x, y: state.y, vx: state.vx, vy: state.vy });
+        return Err(FilmError::NonFiniteState {
+            x: state.x,
+            y: state.y,
+            vx: state.vx,
+            vy: state.vy,
+        });
     }
     if !omega.is_finite() {
         return Err(FilmError::NonFiniteSpeed { omega });
@@ -228,7 +259,11 @@ pub fn build(
     grid: Grid,
 ) -> Result<Box<dyn FilmModel>, FilmError> {
     Ok(match kind {
-        FilmKind::Reynolds => Box::new(reynolds::ReynoldsFilm::new(bearing, lubricant, grid, cavitation)?),
-        _ => Box::new(analytic::AnalyticFilm::new(kind, cavitation, bearing, lubricant, grid)?),
+        FilmKind::Reynolds => Box::new(reynolds::ReynoldsFilm::new(
+            bearing, lubricant, grid, cavitation,
+        )?),
+        _ => Box::new(analytic::AnalyticFilm::new(
+            kind, cavitation, bearing, lubricant, grid,
+        )?),
     })
 }

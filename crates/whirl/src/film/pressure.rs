@@ -23,7 +23,13 @@ impl PressureField {
             .p
             .iter()
             .enumerate()
-            .fold((0, &f64::NEG_INFINITY), |acc, (k, p)| if *p > *acc.1 { (k, p) } else { acc });
+            .fold((0, &f64::NEG_INFINITY), |acc, (k, p)| {
+                if *p > *acc.1 {
+                    (k, p)
+                } else {
+                    acc
+                }
+            });
         (p, self.theta[k / nz])
     }
     /// Axially averaged pressure at each θ_i, Pa (trapezoid rule over z).

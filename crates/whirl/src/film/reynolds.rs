@@ -81,13 +81,20 @@ struct Lcp {
     cavitated: Vec<bool>,
     p: Vec<f64>,
     b: Vec<f64>,
+    /// Workspace for w = M p − b.
+    w: Vec<f64>,
     warm: bool,
     last_iterations: usize,
 }
 
 impl ReynoldsFilm {
     /// Plans a Reynolds film. Fails only for a grid outside [`Grid::validate`].
-    pub fn new(bearing: &Bearing, lubricant: &Lubricant, grid: Grid, cavitation: Cavitation) -> Result<Self, FilmError> {
+    pub fn new(
+        bearing: &Bearing,
+        lubricant: &Lubricant,
+        grid: Grid,
+        cavitation: Cavitation,
+    ) -> Result<Self, FilmError> {
         grid.validate()?;
         let n = grid.around;
         let m = grid.along - 2;
@@ -213,7 +220,9 @@ impl ReynoldsFilm {
 impl Lcp {
     fn new(n: usize, m: usize) -> Self {
         let mh = m.div_ceil(2);
-        let weight = (0..mh).map(|j| if m % 2 == 1 && j == mh - 1 { 0.5 } else { 1.0 }).collect();
+        let weight = (0..mh)
+            .map(|j| if m % 2 == 1 && j == mh - 1 { 0.5 } else { 1.0 })
+            .collect();
         let pos = (0..n)
             .map(|i| {
                 if i == 0 {
@@ -233,6 +242,7 @@ impl Lcp {
             cavitated: vec![false; n * mh],
             p: vec![0.0; n * mh],
             b: vec![0.0; n * mh],
+            w: Vec::with_capacity(n * mh),
             warm: false,
             last_iterations: 0,
         }
@@ -258,7 +268,11 @@ impl Lcp {
             for j in 0..mh {
                 let k = self.pos[i] * mh + j;
                 // θ-link to (i+1, j): w_j H³_{i+½} ΔZ/Δθ (face[] holds H³_{i+½}/Δθ²).
-                link(k, Some(self.pos[ip] * mh + j), self.weight[j] * film.face[i] * film.dtheta * film.dz);
+                link(
+                    k,
+                    Some(self.pos[ip] * mh + j),
+                    self.weight[j] * film.face[i] * film.dtheta * film.dz,
+                );
                 let g = film.h3[i] * gz;
                 if j == 0 {
                     link(k, None, g);
@@ -310,7 +324,9 @@ impl Lcp {
             self.band = band;
 
             // w = M p − b on the cavitated set (p_k = 0 there).
-            let mut w = vec![0.0; self.p.len()];
+            let mut w = std::mem::take(&mut self.w);
+            w.clear();
+            w.resize(self.p.len(), 0.0);
             {
                 let p = &self.p;
                 self.for_each_link(film, |k, l, g| {
@@ -333,6 +349,7 @@ impl Lcp {
                     changed = true;
                 }
             }
+            self.w = w;
             if !changed {
                 for v in self.p.iter_mut() {
                     *v = v.max(0.0);
@@ -343,7 +360,9 @@ impl Lcp {
             }
         }
         self.warm = false;
-        Err(FilmError::CavitationNotConverged { iterations: MAX_ACTIVE_SET_ITERATIONS })
+        Err(FilmError::CavitationNotConverged {
+            iterations: MAX_ACTIVE_SET_ITERATIONS,
+        })
     }
 
     /// Σ_k w_k p_k (cos θ, sin θ) over the whole bearing (both halves).
@@ -351,7 +370,9 @@ impl Lcp {
         let (mut a, mut b) = (0.0, 0.0);
         for i in 0..film.n {
             let base = self.pos[i] * self.mh;
-            let s: f64 = (0..self.mh).map(|j| self.weight[j] * self.p[base + j]).sum();
+            let s: f64 = (0..self.mh)
+                .map(|j| self.weight[j] * self.p[base + j])
+                .sum();
             a += s * film.cos[i];
             b += s * film.sin[i];
         }
@@ -368,7 +389,10 @@ impl FilmModel for ReynoldsFilm {
                 let m = self.m;
                 let (mut a, mut b) = (0.0, 0.0);
                 for i in 0..self.n {
-                    let s: f64 = self.interior[i * m..(i + 1) * m].iter().map(|p| p.max(0.0)).sum();
+                    let s: f64 = self.interior[i * m..(i + 1) * m]
+                        .iter()
+                        .map(|p| p.max(0.0))
+                        .sum();
                     a += s * self.cos[i];
                     b += s * self.sin[i];
                 }
@@ -377,7 +401,10 @@ impl FilmModel for ReynoldsFilm {
             Cavitation::Reynolds => self.lcp.as_ref().expect("planned").weighted_sums(self),
         };
         let s = -self.force_scale() * self.dtheta * self.dz;
-        Ok(FilmForce { fx: s * sa, fy: s * sb })
+        Ok(FilmForce {
+            fx: s * sa,
+            fy: s * sb,
+        })
     }
 
     fn pressure(&mut self, state: &JournalState, omega: f64) -> Result<PressureField, FilmError> {
@@ -394,7 +421,9 @@ impl FilmModel for ReynoldsFilm {
         }
         Ok(PressureField {
             theta: (0..n).map(|i| i as f64 * self.dtheta).collect(),
-            z: (0..nz).map(|j| -0.5 * b.length + b.length * j as f64 / (nz - 1) as f64).collect(),
+            z: (0..nz)
+                .map(|j| -0.5 * b.length + b.length * j as f64 / (nz - 1) as f64)
+                .collect(),
             p,
         })
     }
@@ -405,5 +434,172 @@ impl FilmModel for ReynoldsFilm {
 
     fn solves(&self) -> u64 {
         self.solves
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The finite-volume system on the whole interior grid, assembled the obvious way
+    /// (natural ordering, dense): M P = b with M = −operator·ΔθΔZ.
+    fn dense_system(f: &ReynoldsFilm) -> (Vec<Vec<f64>>, Vec<f64>) {
+        let (n, m) = (f.n, f.m);
+        let idx = |i: usize, j: usize| i * m + j;
+        let mut a = vec![vec![0.0; n * m]; n * m];
+        let mut b = vec![0.0; n * m];
+        let gz = f.dtheta / f.dz;
+        for i in 0..n {
+            let im = (i + n - 1) % n;
+            let ip = (i + 1) % n;
+            for j in 0..m {
+                let k = idx(i, j);
+                let east = f.face[i] * f.dtheta * f.dz;
+                let west = f.face[im] * f.dtheta * f.dz;
+                a[k][k] += east + west + 2.0 * f.h3[i] * gz;
+                a[k][idx(ip, j)] -= east;
+                a[k][idx(im, j)] -= west;
+                if j > 0 {
+                    a[k][idx(i, j - 1)] -= f.h3[i] * gz;
+                }
+                if j + 1 < m {
+                    a[k][idx(i, j + 1)] -= f.h3[i] * gz;
+                }
+                b[k] = -f.rhs[i] * f.dtheta * f.dz;
+            }
+        }
+        (a, b)
+    }
+
+    fn dense_solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
+        let n = b.len();
+        for c in 0..n {
+            for r in c + 1..n {
+                let f = a[r][c] / a[c][c];
+                if f != 0.0 {
+                    for k in c..n {
+                        a[r][k] -= f * a[c][k];
+                    }
+                    b[r] -= f * b[c];
+                }
+            }
+        }
+        for c in (0..n).rev() {
+            let s: f64 = (c + 1..n).map(|k| a[c][k] * b[k]).sum();
+            b[c] = (b[c] - s) / a[c][c];
+        }
+        b
+    }
+
+    fn film(grid: Grid, cav: Cavitation) -> ReynoldsFilm {
+        let b = Bearing {
+            radius: 0.0127,
+            length: 0.02,
+            clearance: 1.6e-4,
+        };
+        ReynoldsFilm::new(
+            &b,
+            &Lubricant {
+                viscosity: 0.025,
+                density: 870.0,
+            },
+            grid,
+            cav,
+        )
+        .unwrap()
+    }
+
+    fn state() -> JournalState {
+        JournalState {
+            x: 0.6e-4,
+            y: -0.5e-4,
+            vx: 2e-3,
+            vy: -1e-3,
+        }
+    }
+
+    /// The separable (sine transform + cyclic Thomas) solution equals a dense direct solve of
+    /// the same discrete equations, for odd and even numbers of interior nodes along.
+    #[test]
+    fn separable_full_film_equals_dense_direct_solve() {
+        for grid in [
+            Grid {
+                around: 24,
+                along: 8,
+            },
+            Grid {
+                around: 18,
+                along: 7,
+            },
+        ] {
+            let mut f = film(grid, Cavitation::Sommerfeld);
+            f.solve(&state(), 150.0).unwrap();
+            f.interior_pressure();
+            let (a, b) = dense_system(&f);
+            let p = dense_solve(a, b);
+            let scale = p.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for (k, (x, y)) in f.interior.iter().zip(&p).enumerate() {
+                assert!((x - y).abs() < 1e-11 * scale, "{grid} node {k}: {x} vs {y}");
+            }
+        }
+    }
+
+    /// The Swift–Stieber active set gives the solution of the complementarity problem found
+    /// by the slow obvious method, projected Gauss–Seidel on the whole grid, run until its
+    /// update stalls at round-off.
+    #[test]
+    fn active_set_solves_the_complementarity_problem_exactly() {
+        for grid in [
+            Grid {
+                around: 24,
+                along: 8,
+            },
+            Grid {
+                around: 20,
+                along: 7,
+            },
+        ] {
+            let mut f = film(grid, Cavitation::Reynolds);
+            f.solve(&state(), 150.0).unwrap();
+            f.interior_pressure();
+            let (a, b) = dense_system(&f);
+            let n = b.len();
+            let mut p = vec![0.0; n];
+            for _ in 0..200_000 {
+                let mut change = 0.0f64;
+                for k in 0..n {
+                    let s: f64 = (0..n).filter(|&l| l != k).map(|l| a[k][l] * p[l]).sum();
+                    let new = ((b[k] - s) / a[k][k]).max(0.0);
+                    change = change.max((new - p[k]).abs());
+                    p[k] = new;
+                }
+                if change < 1e-15 {
+                    break;
+                }
+            }
+            let scale = p.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            for (k, (x, y)) in f.interior.iter().zip(&p).enumerate() {
+                assert!((x - y).abs() < 1e-9 * scale, "{grid} node {k}: {x} vs {y}");
+            }
+            assert!(f.interior.iter().any(|&v| v == 0.0), "some nodes cavitate");
+        }
+    }
+
+    /// The warm start changes only the work done, not the answer.
+    #[test]
+    fn warm_start_gives_the_same_force() {
+        let mut f = film(
+            Grid {
+                around: 60,
+                along: 12,
+            },
+            Cavitation::Reynolds,
+        );
+        let s = state();
+        let cold = f.force(&s, 150.0).unwrap();
+        let _ = f.force(&JournalState { x: -1e-4, ..s }, 150.0).unwrap();
+        let warm = f.force(&s, 150.0).unwrap();
+        assert!((cold.fx - warm.fx).abs() < 1e-12 * cold.magnitude());
+        assert!((cold.fy - warm.fy).abs() < 1e-12 * cold.magnitude());
     }
 }

@@ -80,7 +80,16 @@ impl SeparablePlan {
                 self.diag[i] = -(left + face[i]) + mode.eigenvalue * h3[i];
             }
             let out = &mut self.amplitudes[idx * n..(idx + 1) * n];
-            cyclic_symmetric(face, &self.diag, rhs, mode.beta, out, &mut self.cprime, &mut self.x, &mut self.u);
+            cyclic_symmetric(
+                face,
+                &self.diag,
+                rhs,
+                mode.beta,
+                out,
+                &mut self.cprime,
+                &mut self.x,
+                &mut self.u,
+            );
         }
     }
 
@@ -178,7 +187,9 @@ mod tests {
     fn cyclic_matches_dense_solve() {
         let n = 9;
         let face: Vec<f64> = (0..n).map(|i| 1.0 + 0.3 * (i as f64).sin()).collect();
-        let diag: Vec<f64> = (0..n).map(|i| -(face[i] + face[(i + n - 1) % n]) - 0.5 - 0.1 * i as f64).collect();
+        let diag: Vec<f64> = (0..n)
+            .map(|i| -(face[i] + face[(i + n - 1) % n]) - 0.5 - 0.1 * i as f64)
+            .collect();
         let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
         let mut a = vec![vec![0.0; n + 1]; n];
         for i in 0..n {
@@ -188,7 +199,9 @@ mod tests {
             a[i][n] = 2.0 * rhs[i];
         }
         for c in 0..n {
-            let p = (c..n).max_by(|&x, &y| a[x][c].abs().partial_cmp(&a[y][c].abs()).unwrap()).unwrap();
+            let p = (c..n)
+                .max_by(|&x, &y| a[x][c].abs().partial_cmp(&a[y][c].abs()).unwrap())
+                .unwrap();
             a.swap(c, p);
             for r in 0..n {
                 if r != c {
