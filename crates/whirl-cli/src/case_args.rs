@@ -42,7 +42,8 @@ impl CaseArgs {
             None => Case::rk2000(),
         };
         if let Some(s) = &self.speed {
-            case.speeds = units::parse_list(s, Quantity::Speed).with_context(|| format!("--speed `{s}`"))?;
+            case.speeds =
+                units::parse_list(s, Quantity::Speed).with_context(|| format!("--speed `{s}`"))?;
         }
         if let Some(m) = self.model {
             case.film.kind = m;
@@ -56,17 +57,20 @@ impl CaseArgs {
         if let Some(s) = &self.load {
             let load = units::parse(s, Quantity::Force).with_context(|| format!("--load `{s}`"))?;
             // The mass follows the load when it was the default W/g.
-            if (case.rotor.mass - case.rotor.load / whirl::STANDARD_GRAVITY).abs() <= 1e-12 * case.rotor.mass {
+            if (case.rotor.mass - case.rotor.load / whirl::STANDARD_GRAVITY).abs()
+                <= 1e-12 * case.rotor.mass
+            {
                 case.rotor.mass = load / whirl::STANDARD_GRAVITY;
             }
             case.rotor.load = load;
         }
         if let Some(s) = &self.clearance {
-            case.bearing.clearance = units::parse(s, Quantity::Length).with_context(|| format!("--clearance `{s}`"))?;
+            case.bearing.clearance =
+                units::parse(s, Quantity::Length).with_context(|| format!("--clearance `{s}`"))?;
         }
         if let Some(s) = &self.viscosity {
-            case.lubricant.viscosity =
-                units::parse(s, Quantity::Viscosity).with_context(|| format!("--viscosity `{s}`"))?;
+            case.lubricant.viscosity = units::parse(s, Quantity::Viscosity)
+                .with_context(|| format!("--viscosity `{s}`"))?;
         }
         case.validate()?;
         Ok(case)

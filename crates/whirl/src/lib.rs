@@ -24,6 +24,9 @@
 //! * [`linear`] — linear stiffness and damping by perturbation, and in closed form.
 //! * [`nondim`] — the nondimensional forms of the paper's Eqs. 13–14, in one place.
 
+// Index loops over several arrays at once are the clearest form of the stencils here.
+#![allow(clippy::needless_range_loop)]
+
 pub mod bearing;
 pub mod case;
 pub mod closed_form;

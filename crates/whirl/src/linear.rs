@@ -52,6 +52,32 @@ impl Default for Perturbation {
 }
 
 impl Perturbation {
+    /// The stiffness K alone (four film solves), e.g. for a Newton Jacobian `∂F/∂q = −K`.
+    pub fn stiffness(
+        &self,
+        film: &mut dyn FilmModel,
+        state: &JournalState,
+        omega: f64,
+    ) -> Result<Matrix2, FilmError> {
+        let dq = self.relative_step * film.clearance();
+        let mut k = [[0.0; 2]; 2];
+        for j in 0..2 {
+            let mut plus = *state;
+            let mut minus = *state;
+            if j == 0 {
+                plus.x += dq;
+                minus.x -= dq;
+            } else {
+                plus.y += dq;
+                minus.y -= dq;
+            }
+            let (fp, fm) = (film.force(&plus, omega)?, film.force(&minus, omega)?);
+            k[0][j] = -(fp.fx - fm.fx) / (2.0 * dq);
+            k[1][j] = -(fp.fy - fm.fy) / (2.0 * dq);
+        }
+        Ok(k)
+    }
+
     /// K and C of `film` about `state` at spin speed `omega` (rad/s).
     pub fn coefficients(
         &self,

@@ -202,8 +202,7 @@ impl EquilibriumSolver {
             iterations += 1;
             let k = self
                 .perturbation
-                .coefficients(film, &JournalState::at(q[0], q[1]), omega)?
-                .stiffness;
+                .stiffness(film, &JournalState::at(q[0], q[1]), omega)?;
             // J = −K; Newton: J Δq = −r → K Δq = r.
             let det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
             let dq = [

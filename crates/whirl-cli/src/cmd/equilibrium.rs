@@ -24,11 +24,16 @@ pub struct Args {
 fn eccentricities(text: &str) -> Result<Vec<f64>> {
     text.split(',')
         .map(|s| {
-            let e: f64 = s.trim().parse().map_err(|_| anyhow!("--eccentricity: `{s}` is not a number"))?;
+            let e: f64 = s
+                .trim()
+                .parse()
+                .map_err(|_| anyhow!("--eccentricity: `{s}` is not a number"))?;
             if e > 0.0 && e < 1.0 {
                 Ok(e)
             } else {
-                Err(anyhow!("--eccentricity = {e} is out of range: must be in (0, 1)"))
+                Err(anyhow!(
+                    "--eccentricity = {e} is out of range: must be in (0, 1)"
+                ))
             }
         })
         .collect()
@@ -69,10 +74,17 @@ pub fn run(args: &Args, with_coefficients: bool) -> Result<()> {
         Some(text) => {
             let eps = eccentricities(text)?;
             let labels = eps.iter().map(|e| format!("ε = {e}")).collect();
-            (sweep::at_eccentricities(&case, &eps, with_coefficients), labels)
+            (
+                sweep::at_eccentricities(&case, &eps, with_coefficients),
+                labels,
+            )
         }
         None => {
-            let labels = case.speeds.iter().map(|w| format!("{:.1} rpm", rpm(*w))).collect();
+            let labels = case
+                .speeds
+                .iter()
+                .map(|w| format!("{:.1} rpm", rpm(*w)))
+                .collect();
             (sweep::equilibria(&case, with_coefficients), labels)
         }
     };
@@ -93,7 +105,18 @@ pub fn run(args: &Args, with_coefficients: bool) -> Result<()> {
         case.film.cavitation.name(),
         case.film.grid
     );
-    let mut t = Table::new(&["rpm", "S", "ε", "attitude °", "x µm", "y µm", "h_min µm", "p_max kPa", "at θ °", "W N"]);
+    let mut t = Table::new(&[
+        "rpm",
+        "S",
+        "ε",
+        "attitude °",
+        "x µm",
+        "y µm",
+        "h_min µm",
+        "p_max kPa",
+        "at θ °",
+        "W N",
+    ]);
     for r in &reports {
         let p = &r.point;
         t.row(vec![
@@ -111,8 +134,12 @@ pub fn run(args: &Args, with_coefficients: bool) -> Result<()> {
     }
     print!("{}", t.render());
     if with_coefficients {
-        println!("\nNondimensional K = c k / W and C = c ω c / W (fixed frame: x horizontal, y up):");
-        let mut t = Table::new(&["rpm", "Kxx", "Kxy", "Kyx", "Kyy", "Cxx", "Cxy", "Cyx", "Cyy"]);
+        println!(
+            "\nNondimensional K = c k / W and C = c ω c / W (fixed frame: x horizontal, y up):"
+        );
+        let mut t = Table::new(&[
+            "rpm", "Kxx", "Kxy", "Kyx", "Kyy", "Cxx", "Cxy", "Cyx", "Cyy",
+        ]);
         for r in &reports {
             let nd = r.coefficients_nd.as_ref().expect("asked for");
             let mut row = vec![format!("{:.0}", rpm(r.point.omega))];
@@ -123,12 +150,24 @@ pub fn run(args: &Args, with_coefficients: bool) -> Result<()> {
         }
         print!("{}", t.render());
         println!("\nDimensional K (MN/m) and C (kN·s/m):");
-        let mut t = Table::new(&["rpm", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"]);
+        let mut t = Table::new(&[
+            "rpm", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy",
+        ]);
         for r in &reports {
             let k = r.coefficients.as_ref().expect("asked for");
             let mut row = vec![format!("{:.0}", rpm(r.point.omega))];
-            row.extend(k.stiffness.iter().flatten().map(|v| format!("{:.4}", v * 1e-6)));
-            row.extend(k.damping.iter().flatten().map(|v| format!("{:.4}", v * 1e-3)));
+            row.extend(
+                k.stiffness
+                    .iter()
+                    .flatten()
+                    .map(|v| format!("{:.4}", v * 1e-6)),
+            );
+            row.extend(
+                k.damping
+                    .iter()
+                    .flatten()
+                    .map(|v| format!("{:.4}", v * 1e-3)),
+            );
             t.row(row);
         }
         print!("{}", t.render());

@@ -31,9 +31,21 @@ pub fn run(args: &Args) -> Result<()> {
     let case = args.case.case()?;
     let omega = case.speed();
     let spec = &case.film;
-    let mut f = film::build(spec.kind, spec.cavitation, &case.bearing, &case.lubricant, spec.grid)?;
+    let mut f = film::build(
+        spec.kind,
+        spec.cavitation,
+        &case.bearing,
+        &case.lubricant,
+        spec.grid,
+    )?;
     let point = EquilibriumSolver::default()
-        .solve(f.as_mut(), &case.bearing, &case.lubricant, case.rotor.load_vector(), omega)
+        .solve(
+            f.as_mut(),
+            &case.bearing,
+            &case.lubricant,
+            case.rotor.load_vector(),
+            omega,
+        )
         .with_context(|| format!("equilibrium at {:.1} rpm", rpm(omega)))?;
     if args.grid_study {
         let refine = match args.refine.as_str() {
@@ -57,9 +69,7 @@ pub fn run(args: &Args) -> Result<()> {
                 .iter()
                 .map(|l| serde_json::json!({"grid": l.grid.to_string(), "load_n": l.load, "p_max_pa": l.max_pressure}))
                 .collect();
-            let conv = |c: &whirl::grid_study::Convergence| {
-                serde_json::json!({"observed_order": c.observed_order, "richardson": c.extrapolated, "error_estimate": c.error_estimate})
-            };
+            let conv = |c: &whirl::grid_study::Convergence| serde_json::json!({"observed_order": c.observed_order, "richardson": c.extrapolated, "error_estimate": c.error_estimate});
             let v = serde_json::json!({"eccentricity": point.eccentricity_ratio, "levels": levels, "load": conv(&study.load), "p_max": conv(&study.max_pressure)});
             println!("{}", serde_json::to_string_pretty(&v)?);
             return Ok(());
@@ -73,7 +83,11 @@ pub fn run(args: &Args) -> Result<()> {
         );
         let mut t = Table::new(&["grid", "load N", "p_max Pa"]);
         for l in &study.levels {
-            t.row(vec![l.grid.to_string(), format!("{:.6}", l.load), format!("{:.1}", l.max_pressure)]);
+            t.row(vec![
+                l.grid.to_string(),
+                format!("{:.6}", l.load),
+                format!("{:.1}", l.max_pressure),
+            ]);
         }
         print!("{}", t.render());
         for (name, c) in [("load", &study.load), ("p_max", &study.max_pressure)] {
@@ -90,7 +104,8 @@ pub fn run(args: &Args) -> Result<()> {
     let field = f.pressure(&point.state(), omega)?;
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?,
+            std::fs::File::create(path)
+                .with_context(|| format!("cannot create {}", path.display()))?,
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };

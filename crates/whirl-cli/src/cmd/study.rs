@@ -26,12 +26,21 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<()> {
     let started = std::time::Instant::now();
     let mut base = args.case.case()?;
-    let speeds = if args.quick { "1000:8000:1000 rpm" } else { args.speeds.as_str() };
-    base.speeds = whirl::units::parse_list(speeds, whirl::units::Quantity::Speed).context("--speeds")?;
+    let speeds = if args.quick {
+        "1000:8000:1000 rpm"
+    } else {
+        args.speeds.as_str()
+    };
+    base.speeds =
+        whirl::units::parse_list(speeds, whirl::units::Quantity::Speed).context("--speeds")?;
     if args.quick {
-        base.film.grid = Grid { around: 60, along: 10 };
+        base.film.grid = Grid {
+            around: 60,
+            along: 10,
+        };
     }
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
     let mut films = serde_json::Map::new();
     for cav in [Cavitation::Sommerfeld, Cavitation::Reynolds] {
         let mut case = base.clone();
@@ -43,11 +52,20 @@ pub fn run(args: &Args) -> Result<()> {
             .collect::<Result<Vec<_>>>()?;
         let path = args.out.join(format!("coefficients_{}.csv", cav.name()));
         let mut f = std::io::BufWriter::new(std::fs::File::create(&path)?);
-        writeln!(f, "speed_rpm,sommerfeld,eccentricity,attitude_deg,Kxx,Kxy,Kyx,Kyy,Cxx,Cxy,Cyx,Cyy")?;
+        writeln!(
+            f,
+            "speed_rpm,sommerfeld,eccentricity,attitude_deg,Kxx,Kxy,Kyx,Kyy,Cxx,Cxy,Cyx,Cyy"
+        )?;
         for r in &reports {
             let nd = r.coefficients_nd.as_ref().expect("asked for");
             let p = &r.point;
-            let cells: Vec<String> = nd.stiffness.iter().chain(nd.damping.iter()).flatten().map(|v| v.to_string()).collect();
+            let cells: Vec<String> = nd
+                .stiffness
+                .iter()
+                .chain(nd.damping.iter())
+                .flatten()
+                .map(|v| v.to_string())
+                .collect();
             writeln!(
                 f,
                 "{},{},{},{},{}",
@@ -59,7 +77,10 @@ pub fn run(args: &Args) -> Result<()> {
             )?;
         }
         f.flush()?;
-        let items: Vec<_> = reports.iter().map(|r| super::equilibrium::report_json(&case, r)).collect();
+        let items: Vec<_> = reports
+            .iter()
+            .map(|r| super::equilibrium::report_json(&case, r))
+            .collect();
         films.insert(cav.name().to_string(), serde_json::Value::Array(items));
     }
     let summary = serde_json::json!({
@@ -68,7 +89,14 @@ pub fn run(args: &Args) -> Result<()> {
         "films": films,
         "elapsed_s": started.elapsed().as_secs_f64(),
     });
-    std::fs::write(args.out.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
-    eprintln!("whirl study: wrote {} in {:.2} s", args.out.display(), started.elapsed().as_secs_f64());
+    std::fs::write(
+        args.out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?,
+    )?;
+    eprintln!(
+        "whirl study: wrote {} in {:.2} s",
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    );
     Ok(())
 }

@@ -63,7 +63,7 @@ impl BandedCholesky {
             let row = &self.data[k * w + b - (k - j0)..k * w + b];
             let s: f64 = row.iter().map(|v| v * v).sum();
             let d = self.data[k * w + b] - s;
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 return Err(FilmError::NotPositiveDefinite { row: k, pivot: d });
             }
             self.data[k * w + b] = d.sqrt();
