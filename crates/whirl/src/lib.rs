@@ -30,10 +30,12 @@
 pub mod bearing;
 pub mod case;
 pub mod closed_form;
+pub mod dynamics;
 pub mod film;
 pub mod grid_study;
 pub mod linear;
 pub mod nondim;
+pub mod stability;
 pub mod statics;
 pub mod sweep;
 pub mod units;

@@ -28,6 +28,7 @@
 pub mod analytic;
 mod banded;
 pub mod geometry;
+pub mod linear_film;
 pub mod pressure;
 pub mod reynolds;
 mod separable;
@@ -203,6 +204,8 @@ pub enum FilmError {
     },
     #[error("cavitation (Swift–Stieber) active set did not settle in {iterations} iterations")]
     CavitationNotConverged { iterations: usize },
+    #[error("the {model} film has no pressure field")]
+    NoPressureField { model: &'static str },
     #[error("film matrix lost positive definiteness at row {row} (pivot {pivot})")]
     NotPositiveDefinite { row: usize, pivot: f64 },
 }
