@@ -35,6 +35,7 @@ pub mod film;
 pub mod grid_study;
 pub mod linear;
 pub mod nondim;
+pub mod spectrum;
 pub mod stability;
 pub mod statics;
 pub mod sweep;

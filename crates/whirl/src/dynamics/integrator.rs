@@ -230,7 +230,10 @@ impl TrBdf2 {
         Ok(lu)
     }
 
-    /// Newton for `Y = base + h d f(Y)`, from `guess`.
+    /// Simplified Newton for `Y = base + h d f(Y)`, from `guess`. Converged when the
+    /// estimated remaining error `θ/(1−θ)·|ΔY|` (θ the observed contraction) is below 3 % of
+    /// the local error tolerance. The stage slope is then taken from the stage equation,
+    /// `f(Y) = (Y − base)/(h d)`, which saves a film solve per stage.
     #[allow(clippy::too_many_arguments)]
     fn stage<S: OdeSystem>(
         &mut self,
@@ -245,7 +248,7 @@ impl TrBdf2 {
     ) -> Result<Option<(State, State)>, S::Error> {
         let mut y = guess;
         let mut last = f64::INFINITY;
-        for _ in 0..10 {
+        for k in 0..8 {
             let f = sys.rhs(t, &y)?;
             n.rhs += 1;
             let g: State = std::array::from_fn(|i| base[i] + h * D * f[i] - y[i]);
@@ -254,16 +257,16 @@ impl TrBdf2 {
                 y[i] += dy[i];
             }
             let size = norm(&dy, &y, &y, c);
-            if size > 0.5 * last && last.is_finite() {
+            let theta = if k == 0 { 0.5 } else { size / last };
+            if theta > 0.9 {
+                break;
+            }
+            if theta > 0.5 {
                 self.stale = true;
             }
-            if size < 1e-3 {
-                let f = sys.rhs(t, &y)?;
-                n.rhs += 1;
+            if theta / (1.0 - theta) * size < 0.03 || size < 1e-10 {
+                let f = std::array::from_fn(|i| (y[i] - base[i]) / (h * D));
                 return Ok(Some((y, f)));
-            }
-            if size > 2.0 * last {
-                break;
             }
             last = size;
         }

@@ -29,6 +29,7 @@ pub mod analytic;
 mod banded;
 pub mod geometry;
 pub mod linear_film;
+pub mod map;
 pub mod pressure;
 pub mod reynolds;
 mod separable;
