@@ -3,6 +3,7 @@
 
 mod case_args;
 mod cmd;
+mod progress;
 mod table;
 
 use clap::{Parser, Subcommand};
@@ -27,6 +28,10 @@ enum Command {
     Coefficients(cmd::equilibrium::Args),
     /// The film pressure field at the equilibrium as CSV; --grid-study for grid convergence.
     Pressure(cmd::pressure::Args),
+    /// Journal orbit in time (gravity + excitation), its spectrum and the whirl verdict.
+    Simulate(cmd::simulate::Args),
+    /// Linear stability per speed, the threshold speed of oil whirl and the whirl ratio.
+    Stability(cmd::stability::Args),
     /// The paper's case study over 500–8000 rpm for the 2π and the cavitating film.
     Study(cmd::study::Args),
 }
@@ -37,6 +42,8 @@ fn main() {
         Command::Equilibrium(a) => cmd::equilibrium::run(&a, false),
         Command::Coefficients(a) => cmd::equilibrium::run(&a, true),
         Command::Pressure(a) => cmd::pressure::run(&a),
+        Command::Simulate(a) => cmd::simulate::run(&a),
+        Command::Stability(a) => cmd::stability::run(&a),
         Command::Study(a) => cmd::study::run(&a),
     };
     if let Err(e) = result {

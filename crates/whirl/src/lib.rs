@@ -35,10 +35,12 @@ pub mod film;
 pub mod grid_study;
 pub mod linear;
 pub mod nondim;
+pub mod orbit_io;
 pub mod spectrum;
 pub mod stability;
 pub mod statics;
 pub mod sweep;
+pub mod transient;
 pub mod units;
 
 pub use bearing::{Bearing, FilmForce, JournalState, Lubricant, Rotor};

@@ -68,9 +68,15 @@ pub enum SpectrumError {
 
 /// Analyses the samples from `window_start` (a fraction of the record) to the end,
 /// ignoring components within ±0.02 orders of the `excitation_orders`.
-pub fn analyze(orbit: &Orbit, window_start: f64, excitation_orders: &[f64]) -> Result<SpectrumAnalysis, SpectrumError> {
+pub fn analyze(
+    orbit: &Orbit,
+    window_start: f64,
+    excitation_orders: &[f64],
+) -> Result<SpectrumAnalysis, SpectrumError> {
     if !(0.0..1.0).contains(&window_start) {
-        return Err(SpectrumError::BadWindow { value: window_start });
+        return Err(SpectrumError::BadWindow {
+            value: window_start,
+        });
     }
     let s = &orbit.samples;
     let first = (window_start * s.len() as f64).floor() as usize;
@@ -81,22 +87,35 @@ pub fn analyze(orbit: &Orbit, window_start: f64, excitation_orders: &[f64]) -> R
     }
     let dt = (w[n - 1].t - w[0].t) / (n - 1) as f64;
     let nfft = (8 * n).next_power_of_two();
-    let hann: Vec<f64> = (0..n).map(|k| 0.5 - 0.5 * (std::f64::consts::TAU * k as f64 / (n - 1) as f64).cos()).collect();
+    let hann: Vec<f64> = (0..n)
+        .map(|k| 0.5 - 0.5 * (std::f64::consts::TAU * k as f64 / (n - 1) as f64).cos())
+        .collect();
     let gain: f64 = hann.iter().sum();
     let fft = FftPlanner::new().plan_fft_forward(nfft);
     let spectrum = |get: &dyn Fn(usize) -> f64| -> Vec<f64> {
         let mean = (0..n).map(get).sum::<f64>() / n as f64;
         let mut buf: Vec<Complex64> = (0..nfft)
-            .map(|k| if k < n { Complex64::new((get(k) - mean) * hann[k], 0.0) } else { Complex64::new(0.0, 0.0) })
+            .map(|k| {
+                if k < n {
+                    Complex64::new((get(k) - mean) * hann[k], 0.0)
+                } else {
+                    Complex64::new(0.0, 0.0)
+                }
+            })
             .collect();
         fft.process(&mut buf);
-        buf[..nfft / 2].iter().map(|c| 2.0 * c.norm() / gain).collect()
+        buf[..nfft / 2]
+            .iter()
+            .map(|c| 2.0 * c.norm() / gain)
+            .collect()
     };
     let ax = spectrum(&|k| w[k].x);
     let ay = spectrum(&|k| w[k].y);
     let amplitude: Vec<f64> = ax.iter().zip(&ay).map(|(a, b)| a.hypot(*b)).collect();
     let run_hz = orbit.omega / std::f64::consts::TAU;
-    let orders: Vec<f64> = (0..nfft / 2).map(|k| k as f64 / (nfft as f64 * dt) / run_hz).collect();
+    let orders: Vec<f64> = (0..nfft / 2)
+        .map(|k| k as f64 / (nfft as f64 * dt) / run_hz)
+        .collect();
     let d_order = orders[1];
     let peak_in = |lo: f64, hi: f64| -> Option<Peak> {
         let mut best: Option<usize> = None;
@@ -110,12 +129,26 @@ pub fn analyze(orbit: &Orbit, window_start: f64, excitation_orders: &[f64]) -> R
             }
         }
         let k = best?;
-        let (l, c, r) = (amplitude[k - 1].max(1e-300).ln(), amplitude[k].max(1e-300).ln(), amplitude[k + 1].max(1e-300).ln());
+        let (l, c, r) = (
+            amplitude[k - 1].max(1e-300).ln(),
+            amplitude[k].max(1e-300).ln(),
+            amplitude[k + 1].max(1e-300).ln(),
+        );
         let denom = l - 2.0 * c + r;
-        let delta = if denom < 0.0 { (0.5 * (l - r) / denom).clamp(-0.5, 0.5) } else { 0.0 };
-        Some(Peak { order: orders[k] + delta * d_order, amplitude: (c - 0.25 * (l - r) * delta).exp() })
+        let delta = if denom < 0.0 {
+            (0.5 * (l - r) / denom).clamp(-0.5, 0.5)
+        } else {
+            0.0
+        };
+        Some(Peak {
+            order: orders[k] + delta * d_order,
+            amplitude: (c - 0.25 * (l - r) * delta).exp(),
+        })
     };
-    let synchronous = peak_in(0.9, 1.1).unwrap_or(Peak { order: 1.0, amplitude: 0.0 });
+    let synchronous = peak_in(0.9, 1.1).unwrap_or(Peak {
+        order: 1.0,
+        amplitude: 0.0,
+    });
     let floor = 1e-3 * orbit.clearance;
     let subsynchronous = peak_in(0.05, 0.95).filter(|p| p.amplitude > floor);
     let verdict = match subsynchronous {
@@ -123,7 +156,13 @@ pub fn analyze(orbit: &Orbit, window_start: f64, excitation_orders: &[f64]) -> R
         Some(p) if p.order >= 0.35 => WhirlVerdict::Whirl,
         Some(_) => WhirlVerdict::Whip,
     };
-    Ok(SpectrumAnalysis { orders, amplitude, subsynchronous, synchronous, verdict })
+    Ok(SpectrumAnalysis {
+        orders,
+        amplitude,
+        subsynchronous,
+        synchronous,
+        verdict,
+    })
 }
 
 #[cfg(test)]
@@ -148,14 +187,31 @@ mod tests {
                 }
             })
             .collect();
-        let orbit = Orbit { samples, omega, clearance: c, mass: 1.0, static_load: [0.0, -1.0] };
+        let orbit = Orbit {
+            samples,
+            omega,
+            clearance: c,
+            mass: 1.0,
+            static_load: [0.0, -1.0],
+        };
         let a = analyze(&orbit, 0.0, &[]).unwrap();
         let sub = a.subsynchronous.unwrap();
         let bin = a.orders[1] * 8.0; // unpadded bin
-        assert!((sub.order - 0.4713).abs() < 0.01 * bin, "order {}", sub.order);
-        assert!((sub.amplitude / 5e-6 - 1.0).abs() < 0.02, "amplitude {}", sub.amplitude);
+        assert!(
+            (sub.order - 0.4713).abs() < 0.01 * bin,
+            "order {}",
+            sub.order
+        );
+        assert!(
+            (sub.amplitude / 5e-6 - 1.0).abs() < 0.02,
+            "amplitude {}",
+            sub.amplitude
+        );
         assert!((a.synchronous.amplitude / 1e-6 - 1.0).abs() < 0.02);
         assert_eq!(a.verdict, WhirlVerdict::Whirl);
-        assert!(matches!(analyze(&orbit, 1.5, &[]), Err(SpectrumError::BadWindow { .. })));
+        assert!(matches!(
+            analyze(&orbit, 1.5, &[]),
+            Err(SpectrumError::BadWindow { .. })
+        ));
     }
 }

@@ -111,3 +111,189 @@ impl Excitation {
         }
     }
 }
+
+/// Why an excitation spec was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExcitationError {
+    #[error("unknown excitation `{spec}`: expected paper, none, unbalance:ME[,PHASE_DEG] (ME in kg·m), a list like x=4.8N@0.31x,y=4.8N@0.73x, or a TOML file")]
+    Unknown { spec: String },
+    #[error("excitation `{item}`: {message}")]
+    Bad { item: String, message: String },
+    #[error("cannot read excitation file `{path}`: {message}")]
+    File { path: String, message: String },
+}
+
+fn bad(item: &str, message: impl Into<String>) -> ExcitationError {
+    ExcitationError::Bad {
+        item: item.to_string(),
+        message: message.into(),
+    }
+}
+
+/// Parses a frequency: `0.31x` (an order of the running speed) or a speed with unit.
+fn parse_frequency(item: &str, text: &str) -> Result<Frequency, ExcitationError> {
+    let t = text.trim();
+    if let Some(k) = t.strip_suffix(['x', 'X', '×']) {
+        let k: f64 = k
+            .trim()
+            .parse()
+            .map_err(|_| bad(item, format!("`{t}` is not an order like 0.31x")))?;
+        if !(k.is_finite() && k > 0.0) {
+            return Err(bad(item, format!("order {k} must be finite and > 0")));
+        }
+        return Ok(Frequency::Order(k));
+    }
+    let w = crate::units::parse(t, crate::units::Quantity::Speed)
+        .map_err(|e| bad(item, e.to_string()))?;
+    if !(w.is_finite() && w > 0.0) {
+        return Err(bad(
+            item,
+            format!("frequency {w} rad/s must be finite and > 0"),
+        ));
+    }
+    Ok(Frequency::Absolute(w))
+}
+
+impl Excitation {
+    /// Parses the command line's `--excitation`: `paper`, `none`, `unbalance:ME[,PHASE_DEG]`,
+    /// `x=AMP@FREQ,y=AMP@FREQ,...` (AMP a force, FREQ an order `0.31x` or a speed), or the
+    /// path of a TOML file with `[[x]]` / `[[y]]` tables of `amplitude`, `frequency` and
+    /// optional `phase_deg`. `load` is the static load W for the paper preset.
+    pub fn from_spec(spec: &str, load: f64) -> Result<Excitation, ExcitationError> {
+        let s = spec.trim();
+        match s.to_ascii_lowercase().as_str() {
+            "paper" => return Ok(Excitation::paper(load)),
+            "none" | "free" => return Ok(Excitation::None),
+            _ => {}
+        }
+        if let Some(rest) = s.strip_prefix("unbalance:") {
+            let mut it = rest.split(',');
+            let me: f64 = it
+                .next()
+                .unwrap_or("")
+                .trim()
+                .parse()
+                .map_err(|_| bad(s, "ME must be a number in kg·m"))?;
+            let phase: f64 = match it.next() {
+                Some(p) => p
+                    .trim()
+                    .parse()
+                    .map_err(|_| bad(s, "PHASE_DEG must be a number"))?,
+                None => 0.0,
+            };
+            if !(me.is_finite() && me > 0.0 && phase.is_finite()) {
+                return Err(bad(s, "ME must be finite and > 0, PHASE_DEG finite"));
+            }
+            return Ok(Excitation::Unbalance {
+                mass_eccentricity: me,
+                phase: phase.to_radians(),
+            });
+        }
+        if s.starts_with("x=") || s.starts_with("y=") {
+            let (mut x, mut y) = (Vec::new(), Vec::new());
+            for item in s.split(',') {
+                let (axis, rest) = item
+                    .split_once('=')
+                    .ok_or_else(|| bad(item, "expected x=AMP@FREQ or y=AMP@FREQ"))?;
+                let (amp, freq) = rest
+                    .split_once('@')
+                    .ok_or_else(|| bad(item, "expected AMP@FREQ"))?;
+                let amplitude = crate::units::parse(amp, crate::units::Quantity::Force)
+                    .map_err(|e| bad(item, e.to_string()))?;
+                if !amplitude.is_finite() {
+                    return Err(bad(item, "amplitude must be finite"));
+                }
+                let sine = Sinusoid {
+                    amplitude,
+                    frequency: parse_frequency(item, freq)?,
+                    phase: 0.0,
+                };
+                match axis.trim() {
+                    "x" => x.push(sine),
+                    "y" => y.push(sine),
+                    other => return Err(bad(item, format!("axis `{other}` must be x or y"))),
+                }
+            }
+            return Ok(Excitation::Sinusoids { x, y });
+        }
+        let path = std::path::Path::new(s);
+        if path.extension().is_some_and(|e| e == "toml") || path.exists() {
+            let text = std::fs::read_to_string(path).map_err(|e| ExcitationError::File {
+                path: s.to_string(),
+                message: e.to_string(),
+            })?;
+            return Self::from_toml(&text).map_err(|e| match e {
+                ExcitationError::Bad { item, message } => ExcitationError::Bad {
+                    item: format!("{s}: {item}"),
+                    message,
+                },
+                e => e,
+            });
+        }
+        Err(ExcitationError::Unknown {
+            spec: s.to_string(),
+        })
+    }
+
+    /// Parses the TOML form (see [`Excitation::from_spec`]).
+    pub fn from_toml(text: &str) -> Result<Excitation, ExcitationError> {
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| bad("file", e.message().to_string()))?;
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        for (key, value) in &table {
+            let out = match key.as_str() {
+                "x" => &mut x,
+                "y" => &mut y,
+                other => return Err(bad(other, "unknown key (allowed: x, y)")),
+            };
+            let list = value
+                .as_array()
+                .ok_or_else(|| bad(key, "expected [[x]] / [[y]] tables"))?;
+            for (i, entry) in list.iter().enumerate() {
+                let item = format!("{key}[{i}]");
+                let t = entry
+                    .as_table()
+                    .ok_or_else(|| bad(&item, "expected a table"))?;
+                for k in t.keys() {
+                    if !["amplitude", "frequency", "phase_deg"].contains(&k.as_str()) {
+                        return Err(bad(
+                            &format!("{item}.{k}"),
+                            "unknown key (allowed: amplitude, frequency, phase_deg)",
+                        ));
+                    }
+                }
+                let text_of = |k: &str| -> Result<String, ExcitationError> {
+                    match t.get(k) {
+                        Some(toml::Value::String(s)) => Ok(s.clone()),
+                        Some(toml::Value::Float(v)) => Ok(v.to_string()),
+                        Some(toml::Value::Integer(v)) => Ok(v.to_string()),
+                        Some(_) => Err(bad(&format!("{item}.{k}"), "expected a string or number")),
+                        None => Err(bad(&format!("{item}.{k}"), "missing")),
+                    }
+                };
+                let amplitude =
+                    crate::units::parse(&text_of("amplitude")?, crate::units::Quantity::Force)
+                        .map_err(|e| bad(&format!("{item}.amplitude"), e.to_string()))?;
+                let frequency =
+                    parse_frequency(&format!("{item}.frequency"), &text_of("frequency")?)?;
+                let phase = match t.get("phase_deg") {
+                    None => 0.0,
+                    Some(v) => v
+                        .as_float()
+                        .or(v.as_integer().map(|i| i as f64))
+                        .ok_or_else(|| bad(&format!("{item}.phase_deg"), "expected a number"))?,
+                };
+                if !(amplitude.is_finite() && phase.is_finite()) {
+                    return Err(bad(&item, "amplitude and phase must be finite"));
+                }
+                out.push(Sinusoid {
+                    amplitude,
+                    frequency,
+                    phase: phase.to_radians(),
+                });
+            }
+        }
+        Ok(Excitation::Sinusoids { x, y })
+    }
+}

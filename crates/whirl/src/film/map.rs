@@ -31,6 +31,16 @@ use super::geometry::LineOfCentres;
 use super::{check_state, Cavitation, FilmError, FilmModel, PressureField};
 use crate::bearing::{FilmForce, JournalState};
 use rayon::prelude::*;
+use std::sync::Arc;
+
+/// Plans the film a map stands for (for its fallback beyond ε_top, once per copy).
+pub type FilmFactory = Arc<dyn Fn() -> Result<Box<dyn FilmModel>, FilmError> + Send + Sync>;
+
+/// The tables of a map, shared by its copies.
+struct Tables {
+    radial: Vec<f64>,
+    tangential: Vec<f64>,
+}
 
 /// Resolution of a film map.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,7 +55,11 @@ pub struct MapResolution {
 
 impl Default for MapResolution {
     fn default() -> Self {
-        Self { eccentricity_nodes: 96, direction_nodes: 64, top: 0.985 }
+        Self {
+            eccentricity_nodes: 96,
+            direction_nodes: 64,
+            top: 0.985,
+        }
     }
 }
 
@@ -58,15 +72,19 @@ pub struct FilmMap {
     n_eps: usize,
     n_dir: usize,
     /// Radial and tangential tables, `[i_eps * n_dir + j]` (linear: j = 0 → a, 1 → b).
-    radial: Vec<f64>,
-    tangential: Vec<f64>,
+    tables: Arc<Tables>,
+    make: FilmFactory,
     fallback: Box<dyn FilmModel>,
     solves: u64,
 }
 
 impl std::fmt::Debug for FilmMap {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("FilmMap").field("linear", &self.linear).field("n_eps", &self.n_eps).field("n_dir", &self.n_dir).finish()
+        f.debug_struct("FilmMap")
+            .field("linear", &self.linear)
+            .field("n_eps", &self.n_eps)
+            .field("n_dir", &self.n_dir)
+            .finish()
     }
 }
 
@@ -91,7 +109,7 @@ impl FilmMap {
     /// the cavitation condition it uses. Costs `n_eps · n_dir` solves for cavitating films and
     /// `2 n_eps` for the full film, spread over rayon's pool.
     pub fn build(
-        make: &(dyn Fn() -> Result<Box<dyn FilmModel>, FilmError> + Sync),
+        make: FilmFactory,
         cavitation: Cavitation,
         resolution: MapResolution,
     ) -> Result<Self, FilmError> {
@@ -99,37 +117,78 @@ impl FilmMap {
         let fallback = make()?;
         let c = fallback.clearance();
         let n_eps = resolution.eccentricity_nodes.max(4);
-        let n_dir = if linear { 2 } else { resolution.direction_nodes.max(8) };
+        let n_dir = if linear {
+            2
+        } else {
+            resolution.direction_nodes.max(8)
+        };
         let s_top = -(1.0 - resolution.top).ln();
         let ds = s_top / (n_eps - 1) as f64;
         let rows: Vec<Vec<(f64, f64)>> = (0..n_eps)
             .into_par_iter()
-            .map_init(make, |film, i| {
-                let film = film.as_mut().map_err(|e| e.clone())?;
-                let eps = 1.0 - (-(i as f64) * ds).exp();
-                let reg = regularizer(eps);
-                (0..n_dir)
-                    .map(|j| {
-                        let (a, b) = if linear {
-                            if j == 0 {
-                                (1.0, 0.0)
+            .map_init(
+                || make(),
+                |film, i| {
+                    let film = film.as_mut().map_err(|e| e.clone())?;
+                    let eps = 1.0 - (-(i as f64) * ds).exp();
+                    let reg = regularizer(eps);
+                    (0..n_dir)
+                        .map(|j| {
+                            let (a, b) = if linear {
+                                if j == 0 {
+                                    (1.0, 0.0)
+                                } else {
+                                    (0.0, 1.0)
+                                }
                             } else {
-                                (0.0, 1.0)
-                            }
-                        } else {
-                            let alpha = std::f64::consts::TAU * j as f64 / n_dir as f64;
-                            (alpha.cos(), 0.5 * alpha.sin())
-                        };
-                        let s = JournalState { x: eps * c, y: 0.0, vx: b * c, vy: -0.5 * a * c };
-                        let f = film.force(&s, 0.0)?;
-                        Ok((f.fx * reg, f.fy * reg))
-                    })
-                    .collect::<Result<Vec<_>, FilmError>>()
-            })
+                                let alpha = std::f64::consts::TAU * j as f64 / n_dir as f64;
+                                (alpha.cos(), 0.5 * alpha.sin())
+                            };
+                            let s = JournalState {
+                                x: eps * c,
+                                y: 0.0,
+                                vx: b * c,
+                                vy: -0.5 * a * c,
+                            };
+                            let f = film.force(&s, 0.0)?;
+                            Ok((f.fx * reg, f.fy * reg))
+                        })
+                        .collect::<Result<Vec<_>, FilmError>>()
+                },
+            )
             .collect::<Result<Vec<_>, FilmError>>()?;
-        let radial = rows.iter().flatten().map(|v| v.0).collect();
-        let tangential = rows.iter().flatten().map(|v| v.1).collect();
-        Ok(Self { linear, clearance: c, ds, top: resolution.top, n_eps, n_dir, radial, tangential, fallback, solves: 0 })
+        let tables = Arc::new(Tables {
+            radial: rows.iter().flatten().map(|v| v.0).collect(),
+            tangential: rows.iter().flatten().map(|v| v.1).collect(),
+        });
+        Ok(Self {
+            linear,
+            clearance: c,
+            ds,
+            top: resolution.top,
+            n_eps,
+            n_dir,
+            tables,
+            make,
+            fallback,
+            solves: 0,
+        })
+    }
+
+    /// A copy sharing the tables, with its own fallback film (for another thread).
+    pub fn fork(&self) -> Result<Self, FilmError> {
+        Ok(Self {
+            linear: self.linear,
+            clearance: self.clearance,
+            ds: self.ds,
+            top: self.top,
+            n_eps: self.n_eps,
+            n_dir: self.n_dir,
+            tables: Arc::clone(&self.tables),
+            make: Arc::clone(&self.make),
+            fallback: (self.make)()?,
+            solves: 0,
+        })
     }
 
     /// Interpolated regularized value of direction column `j` at s.
@@ -158,23 +217,25 @@ impl FilmMap {
         let reg = regularizer(eps);
         if self.linear {
             let at = |table: &[f64], j: usize| self.lookup(table, s, j);
-            let fr = a * at(&self.radial, 0) + b * at(&self.radial, 1);
-            let ft = a * at(&self.tangential, 0) + b * at(&self.tangential, 1);
+            let (rad, tan) = (&self.tables.radial, &self.tables.tangential);
+            let fr = a * at(rad, 0) + b * at(rad, 1);
+            let ft = a * at(tan, 0) + b * at(tan, 1);
             return (fr / reg, ft / reg);
         }
         let r = a.hypot(2.0 * b);
         if r == 0.0 {
             return (0.0, 0.0);
         }
-        let y = (2.0 * b).atan2(a).rem_euclid(std::f64::consts::TAU) / std::f64::consts::TAU * self.n_dir as f64;
+        let y = (2.0 * b).atan2(a).rem_euclid(std::f64::consts::TAU) / std::f64::consts::TAU
+            * self.n_dir as f64;
         let j = y.floor() as isize;
         let w = catmull_rom(y - j as f64);
         let n = self.n_dir as isize;
         let (mut fr, mut ft) = (0.0, 0.0);
         for m in 0..4 {
             let col = (j - 1 + m as isize).rem_euclid(n) as usize;
-            fr += w[m] * self.lookup(&self.radial, s, col);
-            ft += w[m] * self.lookup(&self.tangential, s, col);
+            fr += w[m] * self.lookup(&self.tables.radial, s, col);
+            ft += w[m] * self.lookup(&self.tables.tangential, s, col);
         }
         (r * fr / reg, r * ft / reg)
     }
@@ -182,7 +243,11 @@ impl FilmMap {
     /// The largest force error of the map against its own film over `states`, relative to
     /// the largest force among them (a pointwise ratio would blow up where rotation and
     /// squeeze cancel).
-    pub fn max_relative_error(&mut self, states: &[JournalState], omega: f64) -> Result<f64, FilmError> {
+    pub fn max_relative_error(
+        &mut self,
+        states: &[JournalState],
+        omega: f64,
+    ) -> Result<f64, FilmError> {
         let (mut worst, mut scale) = (0.0f64, 0.0f64);
         for s in states {
             let m = self.force(s, omega)?;
@@ -205,7 +270,10 @@ impl FilmModel for FilmMap {
         let a = omega * loc.eccentricity - 2.0 * loc.eccentricity_times_whirl;
         let (fr, ft) = self.local_force(loc.eccentricity, a, loc.eccentricity_rate);
         let (er, et) = (loc.radial(), loc.tangential());
-        Ok(FilmForce { fx: fr * er[0] + ft * et[0], fy: fr * er[1] + ft * et[1] })
+        Ok(FilmForce {
+            fx: fr * er[0] + ft * et[0],
+            fy: fr * er[1] + ft * et[1],
+        })
     }
 
     fn pressure(&mut self, state: &JournalState, omega: f64) -> Result<PressureField, FilmError> {

@@ -212,7 +212,7 @@ pub enum FilmError {
 }
 
 /// The force of an oil film on the journal.
-pub trait FilmModel: Send {
+pub trait FilmModel: Send + Sync {
     /// Film force on the journal (N) for the journal state and spin speed ω (rad/s).
     fn force(&mut self, state: &JournalState, omega: f64) -> Result<FilmForce, FilmError>;
 

@@ -1,0 +1,87 @@
+//! `whirl stability`: eigenvalues per speed, threshold speed and whirl ratio.
+
+use crate::case_args::{rpm, CaseArgs};
+use crate::table::Table;
+use anyhow::Result;
+use serde_json::json;
+use whirl::stability::{self, Verdict};
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct Args {
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn verdict_name(v: Verdict) -> &'static str {
+    match v {
+        Verdict::StableEverywhere => "stable everywhere",
+        Verdict::UnstableEverywhere => "unstable everywhere",
+        Verdict::Threshold => "threshold",
+    }
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let mut case = args.case.case()?;
+    if args.case.speed.is_none() {
+        case.speeds = whirl::units::parse_list("500:8000:500 rpm", whirl::units::Quantity::Speed)?;
+    }
+    let r = stability::sweep(&case)?;
+    if args.json {
+        let points: Vec<_> = r
+            .points
+            .iter()
+            .map(|p| {
+                json!({
+                    "speed_rpm": rpm(p.omega),
+                    "eccentricity": p.eccentricity_ratio,
+                    "sommerfeld": p.sommerfeld_number,
+                    "max_real": p.max_real,
+                    "whirl_ratio": p.whirl_ratio,
+                    "log_decrement": p.log_decrement,
+                    "eigenvalues": p.eigenvalues.iter().map(|l| [l.re, l.im]).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let v = json!({
+            "verdict": verdict_name(r.verdict),
+            "threshold_rpm": r.threshold.map(|(w, _)| rpm(w)),
+            "whirl_ratio": r.threshold.map(|(_, q)| q),
+            "points": points,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    let mut t = Table::new(&["rpm", "ε", "S", "max Re λ 1/s", "whirl ×", "log dec", ""]);
+    for p in &r.points {
+        t.row(vec![
+            format!("{:.0}", rpm(p.omega)),
+            format!("{:.4}", p.eccentricity_ratio),
+            format!("{:.4}", p.sommerfeld_number),
+            format!("{:.3}", p.max_real),
+            format!("{:.4}", p.whirl_ratio),
+            format!("{:.3}", p.log_decrement),
+            (if p.max_real > 0.0 {
+                "unstable"
+            } else {
+                "stable"
+            })
+            .to_string(),
+        ]);
+    }
+    print!("{}", t.render());
+    match (r.verdict, r.threshold) {
+        (Verdict::Threshold, Some((w, q))) => {
+            println!("Threshold speed {:.1} rpm, whirl frequency ratio there {q:.4}×.", rpm(w))
+        }
+        (Verdict::UnstableEverywhere, _) => println!(
+            "Unstable at every speed swept: no threshold. (A full 2π film is unstable at every speed: \
+             its direct stiffness is zero.)"
+        ),
+        (Verdict::StableEverywhere, _) => println!("Stable at every speed swept: the threshold lies above the sweep."),
+        _ => println!("Unstable from the first speed swept: the threshold lies below the sweep."),
+    }
+    Ok(())
+}
