@@ -4,6 +4,8 @@
 mod case_args;
 mod cmd;
 mod progress;
+#[allow(dead_code)]
+mod report;
 mod table;
 
 use clap::{Parser, Subcommand};

@@ -33,13 +33,17 @@ pub mod closed_form;
 pub mod dynamics;
 pub mod film;
 pub mod grid_study;
+pub mod identify;
+pub mod linalg;
 pub mod linear;
+pub mod monomial;
 pub mod nondim;
 pub mod orbit_io;
 pub mod spectrum;
 pub mod stability;
 pub mod statics;
 pub mod sweep;
+pub mod taylor;
 pub mod transient;
 pub mod units;
 

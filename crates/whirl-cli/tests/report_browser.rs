@@ -1,0 +1,531 @@
+//! The report layer end to end: figures and page are written by the crate's own code and
+//! loaded in headless Chromium, which must decode every image without a script error.
+//!
+//! Without Chromium on PATH the browser test is skipped (and says so) unless
+//! `WHIRL_REQUIRE_BROWSER=1`, as in CI, where it fails instead.
+
+#[allow(dead_code)]
+#[path = "../src/report/mod.rs"]
+mod report;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use report::html::{write_html, Block, Report, Section, Table};
+use report::plot::{write_figure, Figure, FigureKind, Series, Style};
+
+/// A fresh directory under the system temp dir.
+fn fresh_dir(tag: &str) -> PathBuf {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos())
+        .unwrap_or(0);
+    let dir = std::env::temp_dir().join(format!("whirl-{tag}-{}-{nanos}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn figures() -> Vec<Figure> {
+    let speeds: Vec<f64> = (0..=30).map(|i| 500.0 + 250.0 * i as f64).collect();
+    let ecc: Vec<f64> = speeds.iter().map(|n| 0.9 / (1.0 + n / 1500.0)).collect();
+    let ecc_cav: Vec<f64> = speeds.iter().map(|n| 0.8 / (1.0 + n / 2000.0)).collect();
+    let marks: Vec<f64> = speeds.iter().map(|n| 0.85 / (1.0 + n / 1700.0)).collect();
+    let lines = Figure {
+        id: "eccentricity".into(),
+        title: "Equilibrium eccentricity ratio".into(),
+        x_label: "speed (rpm)".into(),
+        y_label: "eccentricity ratio ε (–)".into(),
+        kind: FigureKind::Lines,
+        series: vec![
+            Series {
+                label: "2π film".into(),
+                x: speeds.clone(),
+                y: ecc,
+                style: Style::Line,
+            },
+            Series {
+                label: "π film (cavitating)".into(),
+                x: speeds.clone(),
+                y: ecc_cav,
+                style: Style::Dashed,
+            },
+            Series {
+                label: "paper, Table 2".into(),
+                x: speeds.iter().step_by(5).copied().collect(),
+                y: marks.iter().step_by(5).copied().collect(),
+                style: Style::Points,
+            },
+        ],
+        log_y: false,
+    };
+
+    // A whirling orbit spiralling out towards the clearance (µm).
+    let c = 165.1;
+    let (mut ox, mut oy) = (Vec::new(), Vec::new());
+    for k in 0..4000 {
+        let t = k as f64 * 0.01;
+        let r = 20.0 + 110.0 * (1.0 - (-t / 15.0).exp());
+        ox.push(30.0 + r * (0.47 * t).cos());
+        oy.push(-60.0 + r * (0.47 * t).sin());
+    }
+    ox[1234] = f64::NAN; // a gap must not break the figure
+    let orbit = Figure {
+        id: "orbit".into(),
+        title: "Journal orbit at 6000 rpm".into(),
+        x_label: "x (µm)".into(),
+        y_label: "y (µm)".into(),
+        kind: FigureKind::Orbit { clearance: c },
+        series: vec![Series {
+            label: "journal centre".into(),
+            x: ox,
+            y: oy,
+            style: Style::Line,
+        }],
+        log_y: false,
+    };
+
+    let orders: Vec<f64> = (1..=120).map(|k| k as f64 * 0.025).collect();
+    let amp: Vec<f64> = orders
+        .iter()
+        .map(|&o| {
+            1e-3 + 40.0 / (1.0 + ((o - 0.47) / 0.02).powi(2))
+                + 12.0 / (1.0 + ((o - 1.0) / 0.02).powi(2))
+        })
+        .collect();
+    let spectrum = Figure {
+        id: "spectrum".into(),
+        title: "Spectrum of the vertical displacement".into(),
+        x_label: "order (×)".into(),
+        y_label: "amplitude (µm)".into(),
+        kind: FigureKind::Spectrum,
+        series: vec![Series {
+            label: "y".into(),
+            x: orders,
+            y: amp,
+            style: Style::Line,
+        }],
+        log_y: true,
+    };
+    vec![lines, orbit, spectrum]
+}
+
+fn build_report(dir: &Path) -> PathBuf {
+    let figs = figures();
+    for f in &figs {
+        write_figure(f, dir).unwrap();
+        for ext in ["svg", "png"] {
+            let p = dir.join(format!("{}.{ext}", f.id));
+            let bytes = std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            match ext {
+                "png" => assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "{}", p.display()),
+                _ => assert!(
+                    String::from_utf8_lossy(&bytes).contains("<svg"),
+                    "{}",
+                    p.display()
+                ),
+            }
+        }
+    }
+    let report = Report {
+        title: "whirl report <test> & check".into(),
+        subtitle: "Bently Nevada RK2000 rig, full-film Reynolds solver, 120×20 grid".into(),
+        sections: vec![
+            Section {
+                title: "Statics".into(),
+                blocks: vec![
+                    Block::Paragraph(
+                        "The journal rises towards the centre as speed grows; <b> stays text."
+                            .into(),
+                    ),
+                    Block::Figure {
+                        id: figs[0].id.clone(),
+                        caption: "Eccentricity ratio against speed. Both films.".into(),
+                    },
+                    Block::Table(Table {
+                        caption: "Equilibrium at three speeds".into(),
+                        header: vec!["speed (rpm)".into(), "ε (–)".into(), "φ (°)".into()],
+                        rows: vec![
+                            vec!["1000".into(), "0.541".into(), "52.3".into()],
+                            vec!["4000".into(), "0.245".into(), "68.9".into()],
+                            vec!["8000".into(), "0.139".into(), "−n/a".into()],
+                        ],
+                    }),
+                ],
+            },
+            Section {
+                title: "Orbit and spectrum".into(),
+                blocks: vec![
+                    Block::Figure {
+                        id: figs[1].id.clone(),
+                        caption: "Orbit inside the clearance circle.".into(),
+                    },
+                    Block::Figure {
+                        id: figs[2].id.clone(),
+                        caption: "Amplitude spectrum; the whirl sits near 0.47×.".into(),
+                    },
+                ],
+            },
+        ],
+    };
+    let index = write_html(&report, dir).unwrap();
+    let html = std::fs::read_to_string(&index).unwrap();
+    assert!(html.contains("whirl report &lt;test&gt; &amp; check"));
+    assert!(html.contains("&lt;b&gt; stays text"));
+    assert!(html.contains("<img src=\"orbit.svg\""));
+    assert!(html.contains("Figure 3."));
+    assert!(html.contains("href=\"#section-2\""));
+    assert!(!html.contains("http://") && !html.contains("https://"));
+    index
+}
+
+fn find_chromium() -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    for name in [
+        "chromium",
+        "chromium-browser",
+        "google-chrome",
+        "google-chrome-stable",
+    ] {
+        for dir in std::env::split_paths(&path) {
+            let p = dir.join(name);
+            if is_executable(&p) {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
+
+#[cfg(unix)]
+fn is_executable(p: &Path) -> bool {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::metadata(p)
+        .map(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
+        .unwrap_or(false)
+}
+
+#[cfg(not(unix))]
+fn is_executable(p: &Path) -> bool {
+    p.is_file()
+}
+
+struct Run {
+    stdout: String,
+    stderr: String,
+}
+
+/// Runs headless Chromium on `url` with `extra` flags and a fresh profile; stdout and stderr
+/// go to files (no pipe to fill up), and a hung browser is killed after 120 s.
+fn chromium(bin: &Path, work: &Path, tag: &str, extra: &[String], url: &str) -> Run {
+    let profile = work.join(format!("profile-{tag}"));
+    std::fs::create_dir_all(&profile).unwrap();
+    let out_path = work.join(format!("{tag}.stdout"));
+    let err_path = work.join(format!("{tag}.stderr"));
+    let mut cmd = Command::new(bin);
+    cmd.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--disable-dev-shm-usage",
+        "--allow-file-access-from-files",
+    ])
+    .arg(format!("--user-data-dir={}", profile.display()))
+    .arg("--virtual-time-budget=5000")
+    .args(extra)
+    .arg(url)
+    .stdin(Stdio::null())
+    .stdout(std::fs::File::create(&out_path).unwrap())
+    .stderr(std::fs::File::create(&err_path).unwrap());
+    let mut child = cmd
+        .spawn()
+        .unwrap_or_else(|e| panic!("starting {}: {e}", bin.display()));
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{} ({tag}) did not finish in 120 s", bin.display());
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let run = Run {
+        stdout: std::fs::read_to_string(&out_path).unwrap_or_default(),
+        stderr: std::fs::read_to_string(&err_path).unwrap_or_default(),
+    };
+    assert!(
+        status.success(),
+        "{} ({tag}) exited with {status}; stderr:\n{}",
+        bin.display(),
+        run.stderr
+    );
+    run
+}
+
+/// The value of `name="…"` on the `<body …>` tag of a dumped DOM.
+fn body_attr(dom: &str, name: &str) -> Option<String> {
+    let start = dom.find("<body")?;
+    let tag = &dom[start..start + dom[start..].find('>')?];
+    let key = format!("{name}=\"");
+    let i = tag.find(&key)? + key.len();
+    let j = tag[i..].find('"')?;
+    Some(tag[i..i + j].to_string())
+}
+
+fn file_url(p: &Path) -> String {
+    let p = p.canonicalize().unwrap();
+    let mut url = String::from("file://");
+    for b in p.to_string_lossy().bytes() {
+        match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
+                url.push(b as char)
+            }
+            _ => url.push_str(&format!("%{b:02X}")),
+        }
+    }
+    url
+}
+
+#[test]
+fn report_loads_in_headless_chromium() {
+    let dir = fresh_dir("report-browser");
+    let index = build_report(&dir);
+
+    let Some(bin) = find_chromium() else {
+        if std::env::var("WHIRL_REQUIRE_BROWSER").as_deref() == Ok("1") {
+            panic!(
+                "report_browser: WHIRL_REQUIRE_BROWSER=1 but no chromium, chromium-browser or \
+                 google-chrome on PATH"
+            );
+        }
+        println!(
+            "report_browser: SKIPPED — no Chromium on PATH (set WHIRL_REQUIRE_BROWSER=1 to require it)"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+        return;
+    };
+    println!(
+        "report_browser: using {}; report in {}",
+        bin.display(),
+        dir.display()
+    );
+    let work = fresh_dir("report-browser-chromium");
+    let url = file_url(&index);
+
+    // 1. The DOM after load: every image decoded, no script error; console errors on stderr.
+    let run = chromium(
+        &bin,
+        &work,
+        "dom",
+        &[
+            "--dump-dom".to_string(),
+            "--enable-logging=stderr".to_string(),
+            "--v=0".to_string(),
+        ],
+        &url,
+    );
+    let loaded = body_attr(&run.stdout, "data-images-loaded");
+    let total = body_attr(&run.stdout, "data-images-total");
+    let js_errors = body_attr(&run.stdout, "data-js-errors");
+    println!("report_browser: images loaded {loaded:?} of {total:?}, script errors {js_errors:?}");
+    let (Some(loaded), Some(total)) = (loaded, total) else {
+        panic!(
+            "the page's load script did not mark <body>; DOM:\n{}\nstderr:\n{}",
+            run.stdout, run.stderr
+        );
+    };
+    let total: usize = total.parse().unwrap();
+    assert_eq!(total, 3, "three figures on the page");
+    assert_eq!(
+        loaded.parse::<usize>().unwrap(),
+        total,
+        "every image must decode"
+    );
+    assert_eq!(js_errors.as_deref(), Some("0"), "script errors on the page");
+    let console_errors: Vec<&str> = run
+        .stderr
+        .lines()
+        .filter(|l| {
+            (l.contains("CONSOLE") && (l.contains("ERROR") || l.contains("Uncaught")))
+                || l.contains("Uncaught")
+                || (l.contains("Failed to load resource") && l.contains("file://"))
+        })
+        .collect();
+    assert!(
+        console_errors.is_empty(),
+        "console errors:\n{}",
+        console_errors.join("\n")
+    );
+
+    // 2. A screenshot of the whole page.
+    let shot = dir.join("screenshot.png");
+    chromium(
+        &bin,
+        &work,
+        "shot",
+        &[
+            format!("--screenshot={}", shot.display()),
+            "--window-size=1200,2400".to_string(),
+            "--hide-scrollbars".to_string(),
+        ],
+        &url,
+    );
+    let png = std::fs::read(&shot).unwrap_or_else(|e| panic!("{}: {e}", shot.display()));
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 10_000);
+    println!(
+        "report_browser: screenshot {} ({} bytes)",
+        shot.display(),
+        png.len()
+    );
+
+    let _ = std::fs::remove_dir_all(&work);
+    if std::env::var_os("WHIRL_KEEP_REPORT").is_none() {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// Degenerate input draws an (empty or flat) figure instead of panicking.
+#[test]
+fn figures_survive_degenerate_input() {
+    let dir = fresh_dir("report-degenerate");
+    let series = |x: Vec<f64>, y: Vec<f64>, style| Series {
+        label: "s".into(),
+        x,
+        y,
+        style,
+    };
+    let cases: Vec<(FigureKind, bool, Vec<Series>)> = vec![
+        (FigureKind::Lines, false, vec![]),
+        (
+            FigureKind::Lines,
+            false,
+            vec![series(vec![], vec![], Style::Line)],
+        ),
+        (
+            FigureKind::Lines,
+            true,
+            vec![series(vec![1.0], vec![0.0], Style::Points)],
+        ),
+        (
+            FigureKind::Lines,
+            false,
+            vec![series(
+                vec![1.0, 1.0, 1.0],
+                vec![2.0, 2.0, 2.0],
+                Style::Dashed,
+            )],
+        ),
+        (
+            FigureKind::Lines,
+            false,
+            vec![series(
+                vec![f64::NAN, f64::INFINITY, 0.0],
+                vec![1.0, 2.0, f64::NEG_INFINITY],
+                Style::Line,
+            )],
+        ),
+        (
+            FigureKind::Lines,
+            true,
+            vec![series(
+                vec![0.0, 1.0, 2.0],
+                vec![1e-300, 1e300, -1.0],
+                Style::Line,
+            )],
+        ),
+        (
+            FigureKind::Lines,
+            false,
+            vec![series(
+                vec![0.0, 1.0],
+                vec![1e-9, 1.000000001e-9],
+                Style::Line,
+            )],
+        ),
+        (
+            FigureKind::Lines,
+            false,
+            vec![series(vec![1e6, 2e6], vec![-3e7, 5e7], Style::Line)],
+        ),
+        (FigureKind::Orbit { clearance: 0.0 }, false, vec![]),
+        (
+            FigureKind::Orbit {
+                clearance: f64::NAN,
+            },
+            false,
+            vec![series(vec![0.0], vec![0.0], Style::Points)],
+        ),
+        (
+            FigureKind::Spectrum,
+            false,
+            vec![series(vec![1.0], vec![0.0], Style::Line)],
+        ),
+        (
+            FigureKind::Spectrum,
+            true,
+            vec![series(vec![], vec![1.0], Style::Points)],
+        ),
+        (
+            FigureKind::Spectrum,
+            false,
+            vec![series(vec![0.5, 1.0], vec![2.0, 1.0], Style::Dashed)],
+        ),
+    ];
+    for (i, (kind, log_y, series)) in cases.into_iter().enumerate() {
+        let fig = Figure {
+            id: format!("case-{i}"),
+            title: if i == 3 {
+                "A very long title that goes on and on to check that it is shrunk or cut instead \
+                 of running off both edges of the figure, which would look broken"
+                    .into()
+            } else {
+                String::new()
+            },
+            x_label: "x (m)".into(),
+            y_label: if i == 4 {
+                String::new()
+            } else {
+                "y (m)".into()
+            },
+            kind,
+            series,
+            log_y,
+        };
+        write_figure(&fig, &dir).unwrap_or_else(|e| panic!("case {i}: {e:#}"));
+        assert!(dir.join(format!("case-{i}.svg")).is_file());
+        assert!(dir.join(format!("case-{i}.png")).is_file());
+    }
+    let bad = Figure {
+        id: "../escape".into(),
+        title: String::new(),
+        x_label: String::new(),
+        y_label: String::new(),
+        kind: FigureKind::Lines,
+        series: vec![],
+        log_y: false,
+    };
+    assert!(write_figure(&bad, &dir).is_err());
+    let missing = Report {
+        title: "t".into(),
+        subtitle: String::new(),
+        sections: vec![Section {
+            title: "s".into(),
+            blocks: vec![Block::Figure {
+                id: "not-written".into(),
+                caption: String::new(),
+            }],
+        }],
+    };
+    assert!(write_html(&missing, &dir).is_err());
+    if std::env::var_os("WHIRL_KEEP_REPORT").is_none() {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
