@@ -3,6 +3,7 @@
 
 mod case_args;
 mod cmd;
+mod figures;
 mod progress;
 #[allow(dead_code)]
 mod report;
@@ -34,11 +35,21 @@ enum Command {
     Simulate(cmd::simulate::Args),
     /// Linear stability per speed, the threshold speed of oil whirl and the whirl ratio.
     Stability(cmd::stability::Args),
+    /// Identify linear and nonlinear stiffness and damping from an orbit record.
+    Identify(cmd::identify::Args),
+    /// Exact Taylor coefficients of the film force at the equilibrium (the truth for identify).
+    Taylor(cmd::identify::TaylorArgs),
     /// The paper's case study over 500–8000 rpm for the 2π and the cavitating film.
     Study(cmd::study::Args),
 }
 
 fn main() {
+    // Die quietly on a closed pipe (`whirl ... | head`), like other Unix tools.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Equilibrium(a) => cmd::equilibrium::run(&a, false),
@@ -46,6 +57,8 @@ fn main() {
         Command::Pressure(a) => cmd::pressure::run(&a),
         Command::Simulate(a) => cmd::simulate::run(&a),
         Command::Stability(a) => cmd::stability::run(&a),
+        Command::Identify(a) => cmd::identify::run(&a),
+        Command::Taylor(a) => cmd::identify::run_taylor(&a),
         Command::Study(a) => cmd::study::run(&a),
     };
     if let Err(e) = result {

@@ -65,9 +65,9 @@ fn figures() -> Vec<Figure> {
     let (mut ox, mut oy) = (Vec::new(), Vec::new());
     for k in 0..4000 {
         let t = k as f64 * 0.01;
-        let r = 20.0 + 110.0 * (1.0 - (-t / 15.0).exp());
-        ox.push(30.0 + r * (0.47 * t).cos());
-        oy.push(-60.0 + r * (0.47 * t).sin());
+        let r = 10.0 + 85.0 * (1.0 - (-t / 15.0).exp());
+        ox.push(25.0 + r * (0.47 * t).cos());
+        oy.push(-50.0 + r * (0.47 * t).sin());
     }
     ox[1234] = f64::NAN; // a gap must not break the figure
     let orbit = Figure {

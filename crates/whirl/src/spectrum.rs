@@ -8,11 +8,13 @@
 //! exact for a Gaussian and within a few 10⁻³ bins for the Hann main lobe. Frequencies are
 //! reported as orders (multiples of the running speed).
 //!
-//! The verdict looks at the largest sub-synchronous component (0.05×–0.95×, away from the
-//! excitation's own lines): below `1e-3 c` the motion has died out (**stable**); a sustained
-//! component at 0.35×–0.55× is **oil whirl**; a sustained component below 0.35× is **oil
-//! whip** (the whirl frequency locked onto the journal's natural frequency instead of
-//! following the speed).
+//! The verdict looks at sub-synchronous components away from the lines the excitation
+//! drives — the excitation orders and their combinations `m f₁ + n f₂` with |m| + |n| ≤ 4
+//! (a nonlinear film mixes them), each widened by the Hann main lobe (±2.5 bins of the
+//! unpadded record). A component counts when it exceeds `1e-3 c` and, in a forced run, 3 %
+//! of the strongest driven line (weaker tones are higher-order mixing). One at 0.35×–0.55×
+//! is **oil whirl**; otherwise one at 0.05×–0.35× is **oil whip** (the whirl frequency locked onto the journal's natural
+//! frequency instead of following the speed); otherwise the motion has settled (**stable**).
 
 use crate::dynamics::Orbit;
 use rustfft::num_complex::Complex64;
@@ -117,11 +119,41 @@ pub fn analyze(
         .map(|k| k as f64 / (nfft as f64 * dt) / run_hz)
         .collect();
     let d_order = orders[1];
+    // Lines the excitation drives, and their low-order combinations with each other and 1×.
+    let mut driven = Vec::new();
+    let base: Vec<f64> = excitation_orders.to_vec();
+    let coef = [-4i32, -3, -2, -1, 0, 1, 2, 3, 4];
+    fn walk(base: &[f64], coef: &[i32], acc: f64, used: i32, idx: usize, out: &mut Vec<f64>) {
+        if idx == base.len() {
+            if used > 0 {
+                out.push(acc.abs());
+            }
+            return;
+        }
+        for &m in coef {
+            if used + m.abs() <= 4 {
+                walk(
+                    base,
+                    coef,
+                    acc + m as f64 * base[idx],
+                    used + m.abs(),
+                    idx + 1,
+                    out,
+                );
+            }
+        }
+    }
+    walk(&base, &coef, 0.0, 0, 0, &mut driven);
+    let exclusion = if excitation_orders.is_empty() {
+        0.0
+    } else {
+        2.5 * 8.0 * d_order
+    };
     let peak_in = |lo: f64, hi: f64| -> Option<Peak> {
         let mut best: Option<usize> = None;
         for k in 1..amplitude.len() - 1 {
             let o = orders[k];
-            if o < lo || o > hi || excitation_orders.iter().any(|e| (o - e).abs() < 0.02) {
+            if o < lo || o > hi || driven.iter().any(|e| (o - e).abs() < exclusion) {
                 continue;
             }
             if best.is_none_or(|b| amplitude[k] > amplitude[b]) {
@@ -149,12 +181,24 @@ pub fn analyze(
         order: 1.0,
         amplitude: 0.0,
     });
-    let floor = 1e-3 * orbit.clearance;
-    let subsynchronous = peak_in(0.05, 0.95).filter(|p| p.amplitude > floor);
-    let verdict = match subsynchronous {
-        None => WhirlVerdict::Stable,
-        Some(p) if p.order >= 0.35 => WhirlVerdict::Whirl,
-        Some(_) => WhirlVerdict::Whip,
+    let strongest_driven = excitation_orders
+        .iter()
+        .filter_map(|&e| {
+            let k = orders.iter().position(|&o| o >= e)?;
+            Some(
+                amplitude[k.saturating_sub(8)..(k + 8).min(amplitude.len())]
+                    .iter()
+                    .fold(0.0f64, |a, v| a.max(*v)),
+            )
+        })
+        .fold(0.0f64, f64::max);
+    let floor = (1e-3 * orbit.clearance).max(0.03 * strongest_driven);
+    let whirl = peak_in(0.35, 0.55).filter(|p| p.amplitude > floor);
+    let whip = peak_in(0.05, 0.35).filter(|p| p.amplitude > floor);
+    let (subsynchronous, verdict) = match (whirl, whip) {
+        (Some(p), _) => (Some(p), WhirlVerdict::Whirl),
+        (None, Some(p)) => (Some(p), WhirlVerdict::Whip),
+        (None, None) => (None, WhirlVerdict::Stable),
     };
     Ok(SpectrumAnalysis {
         orders,

@@ -1,4 +1,5 @@
 pub mod equilibrium;
+pub mod identify;
 pub mod pressure;
 pub mod simulate;
 pub mod stability;

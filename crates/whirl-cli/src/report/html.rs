@@ -111,15 +111,15 @@ figure img { display: block; width: 100%; max-width: 900px; height: auto; margin
 figcaption { max-width: 900px; margin: .5em auto 0; font-size: .95em; color: #333; }
 .num-label { font-weight: 600; }
 figcaption .files { color: #777; font-size: .9em; }
-.table-wrap { overflow-x: auto; margin: 1.4em 0; }
+figure.table figcaption { max-width: none; margin: 0 0 .4em; }
+.table-wrap { overflow-x: auto; }
 table { border-collapse: collapse; font-size: .93em; }
-caption { caption-side: top; text-align: left; padding: 0 0 .4em; }
 th, td { border: 1px solid #bdbdbd; padding: .3em .75em; vertical-align: top; }
 th { background: #eef1f4; text-align: left; }
 tbody tr:nth-child(even) { background: #fafafa; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 footer { margin-top: 3em; padding-top: .6em; border-top: 1px solid #eee; color: #777; font-size: .85em; }
-@media print { nav.toc { display: none; } figure, .table-wrap { break-inside: avoid; } }
+@media print { nav.toc { display: none; } figure { break-inside: avoid; } }
 "#;
 
 /// Runs before the body: counts script errors (not failed image loads, which the counts
@@ -254,7 +254,7 @@ fn render(report: &Report) -> String {
 fn table(h: &mut String, t: &Table, n: usize) {
     let _ = writeln!(
         h,
-        "<div class=\"table-wrap\" id=\"table-{n}\">\n<table>\n<caption><span class=\"num-label\">Table {n}.</span> {}</caption>",
+        "<figure class=\"table\" id=\"table-{n}\">\n<figcaption><span class=\"num-label\">Table {n}.</span> {}</figcaption>\n<div class=\"table-wrap\">\n<table>",
         escape(&t.caption)
     );
     if !t.header.is_empty() {
@@ -276,7 +276,7 @@ fn table(h: &mut String, t: &Table, n: usize) {
         }
         h.push_str("</tr>\n");
     }
-    h.push_str("</tbody>\n</table>\n</div>\n");
+    h.push_str("</tbody>\n</table>\n</div>\n</figure>\n");
 }
 
 /// The caption up to its first full stop, for the contents.

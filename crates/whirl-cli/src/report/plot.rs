@@ -69,6 +69,9 @@ pub struct Figure {
 /// Pixel size of both the SVG and the PNG.
 pub const SIZE: (u32, u32) = (900, 600);
 
+/// The PNG is rendered this many times larger, then averaged down (anti-aliasing).
+const SUPERSAMPLE: u32 = 3;
+
 /// The family the figures' text is set in; the SVG names it as is (a CSS font list).
 pub const FONT_FAMILY: &str = "DejaVu Sans, sans-serif";
 const FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
@@ -96,6 +99,7 @@ const PALETTE: [RGBColor; 10] = [
 ];
 const INK: RGBColor = RGBColor(30, 30, 30);
 const CLEARANCE: RGBColor = RGBColor(90, 90, 90);
+const CLEARANCE_LABEL: &str = "clearance circle";
 
 /// Writes `dir/{id}.svg` and `dir/{id}.png` (creating `dir`).
 pub fn write_figure(fig: &Figure, dir: &Path) -> Result<()> {
@@ -107,20 +111,82 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<()> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        render(&root, fig).with_context(|| format!("drawing figure {} (SVG)", fig.id))?;
+        render(&root, fig, 1).with_context(|| format!("drawing figure {} (SVG)", fig.id))?;
         root.present().map_err(plot_err)?;
     }
+    let svg = match_png_font_size(&svg);
     std::fs::write(&svg_path, svg).with_context(|| format!("writing {}", svg_path.display()))?;
 
+    // The PNG is drawn at SUPERSAMPLE times the size and averaged down: plotters' bitmap
+    // lines have no anti-aliasing of their own.
     let png_path = dir.join(format!("{}.png", fig.id));
+    let (w, h) = (SIZE.0 as usize, SIZE.1 as usize);
+    let k = SUPERSAMPLE as usize;
+    let mut big = vec![0u8; w * k * h * k * 3];
     {
-        let root = BitMapBackend::new(&png_path, SIZE).into_drawing_area();
-        render(&root, fig).with_context(|| format!("drawing figure {} (PNG)", fig.id))?;
-        root.present()
-            .map_err(plot_err)
-            .with_context(|| format!("writing {}", png_path.display()))?;
+        let root =
+            BitMapBackend::with_buffer(&mut big, (SIZE.0 * SUPERSAMPLE, SIZE.1 * SUPERSAMPLE))
+                .into_drawing_area();
+        render(&root, fig, SUPERSAMPLE as i32)
+            .with_context(|| format!("drawing figure {} (PNG)", fig.id))?;
+        root.present().map_err(plot_err)?;
     }
+    let small = downsample(&big, w, h, k);
+    let mut png = BitMapBackend::new(&png_path, SIZE);
+    png.blit_bitmap((0, 0), SIZE, &small).map_err(plot_err)?;
+    png.present()
+        .map_err(plot_err)
+        .with_context(|| format!("writing {}", png_path.display()))?;
     Ok(())
+}
+
+/// plotters' SVG backend writes `font-size` as the requested size / 1.24, while `ab_glyph`
+/// (which laid the text out and draws the PNG) scales DejaVu Sans so that ascent − descent
+/// (1901 + 483 of 2048 units per em) is the requested size. Rescale the SVG's sizes so its
+/// text is as large as the PNG's and fits the space that was reserved for it.
+fn match_png_font_size(svg: &str) -> String {
+    const FACTOR: f64 = 1.24 * 2048.0 / (1901.0 + 483.0);
+    let key = "font-size=\"";
+    let mut out = String::with_capacity(svg.len());
+    let mut rest = svg;
+    while let Some(i) = rest.find(key) {
+        let (head, tail) = rest.split_at(i + key.len());
+        out.push_str(head);
+        let end = tail.find('"').unwrap_or(tail.len());
+        match tail[..end].parse::<f64>() {
+            Ok(v) => out.push_str(&format!("{:.2}", v * FACTOR)),
+            Err(_) => out.push_str(&tail[..end]),
+        }
+        rest = &tail[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Box-filters a `w*k` × `h*k` RGB image down to `w` × `h`.
+fn downsample(big: &[u8], w: usize, h: usize, k: usize) -> Vec<u8> {
+    let bw = w * k;
+    let mut out = vec![0u8; w * h * 3];
+    let n = (k * k) as u32;
+    for y in 0..h {
+        for x in 0..w {
+            let mut acc = [0u32; 3];
+            for dy in 0..k {
+                let row = (y * k + dy) * bw;
+                for dx in 0..k {
+                    let i = (row + x * k + dx) * 3;
+                    acc[0] += u32::from(big[i]);
+                    acc[1] += u32::from(big[i + 1]);
+                    acc[2] += u32::from(big[i + 2]);
+                }
+            }
+            let o = (y * w + x) * 3;
+            for c in 0..3 {
+                out[o + c] = ((acc[c] + n / 2) / n) as u8;
+            }
+        }
+    }
+    out
 }
 
 fn plot_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
@@ -461,16 +527,21 @@ fn fit_text<DB: DrawingBackend>(
     (String::new(), st)
 }
 
-fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<()> {
+/// Draws `fig` on `root`, which is `k` times [`SIZE`]: every length is scaled by `k`.
+fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, k: i32) -> Result<()> {
+    let kf = f64::from(k);
+    let margin = MARGIN * k;
+    let margin_right = MARGIN_RIGHT * k;
+    let tick_mark = TICK_MARK * k;
     root.fill(&WHITE).map_err(plot_err)?;
     let (w, _) = root.dim_in_pixel();
     let w = w as i32;
 
     let body = if fig.title.trim().is_empty() {
-        root.margin(MARGIN, 0, 0, 0)
+        root.margin(margin, 0, 0, 0)
     } else {
-        let (title, st) = fit_text(root, fig.title.trim(), TITLE_PX, w - 2 * MARGIN);
-        root.margin(6, 0, 0, 0)
+        let (title, st) = fit_text(root, fig.title.trim(), TITLE_PX * kf, w - 2 * margin);
+        root.margin(9 * k, 0, 0, 0)
             .titled(&title, st)
             .map_err(plot_err)?
     };
@@ -482,17 +553,17 @@ fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Re
     let data: Vec<_> = fig.series.iter().map(|s| runs(s, log_y)).collect();
     let b = bounds(&data);
 
-    let tick_st = font(TICK_PX);
+    let tick_st = font(TICK_PX * kf);
     let tick_h = body
         .estimate_text_size("0123456789", &tick_st)
         .map(|(_, h)| h as i32)
-        .unwrap_or(TICK_PX as i32);
+        .unwrap_or((TICK_PX * kf) as i32);
     let desc_h = if fig.y_label.trim().is_empty() {
         0
     } else {
-        (DESC_PX * 1.15) as i32
+        (DESC_PX * kf * 1.15) as i32
     };
-    let x_area = 2 * TICK_MARK + tick_h + 10 + desc_h.max((DESC_PX * 1.15) as i32);
+    let x_area = 2 * tick_mark + tick_h + 10 * k + (DESC_PX * kf * 1.15) as i32;
     let y_area_for = |ax: &Axis| -> i32 {
         let widest = ax
             .labels()
@@ -500,10 +571,10 @@ fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Re
             .map(|l| text_w(&body, l, &tick_st))
             .max()
             .unwrap_or(0);
-        2 * TICK_MARK + widest + 12 + desc_h
+        2 * tick_mark + widest + 12 * k + desc_h
     };
-    let plot_h = bh - MARGIN - MARGIN - x_area;
-    let plot_w_for = |y_area: i32| bw - MARGIN - MARGIN_RIGHT - y_area;
+    let plot_h = bh - 2 * margin - x_area;
+    let plot_w_for = |y_area: i32| bw - margin - margin_right - y_area;
 
     // The y axis, then the x axis: its tick count follows the width its labels need.
     let (y_axis, y_area, x_axis) = match fig.kind {
@@ -529,14 +600,14 @@ fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Re
             let mut y_axis = Axis::linear(-half_y, half_y, 8);
             let mut y_area = y_area_for(&y_axis);
             for _ in 0..2 {
-                let pw = plot_w_for(y_area).max(10) as f64;
-                half_y = r * (plot_h.max(10) as f64 / pw).max(1.0);
+                let pw = plot_w_for(y_area).max(10 * k) as f64;
+                half_y = r * (plot_h.max(10 * k) as f64 / pw).max(1.0);
                 y_axis = Axis::linear(-half_y, half_y, 8);
                 y_area = y_area_for(&y_axis);
             }
-            let pw = plot_w_for(y_area).max(10) as f64;
-            let half_x = half_y * pw / plot_h.max(10) as f64;
-            let x_axis = fit_x_axis(&body, &tick_st, -half_x, half_x, pw as i32);
+            let pw = plot_w_for(y_area).max(10 * k) as f64;
+            let half_x = half_y * pw / plot_h.max(10 * k) as f64;
+            let x_axis = fit_x_axis(&body, &tick_st, -half_x, half_x, pw as i32, k);
             (y_axis, y_area, x_axis)
         }
         FigureKind::Lines | FigureKind::Spectrum => {
@@ -564,27 +635,33 @@ fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Re
                     let pad = 0.04 * (x1 - x0);
                     (if b.x0 >= 0.0 { x0 } else { x0 - pad }, x1 + pad)
                 }
-                Some(b) => widen(b.x0, b.x1),
+                Some(b) => {
+                    // Room for markers at the ends.
+                    let (x0, x1) = widen(b.x0, b.x1);
+                    let any_points = fig.series.iter().any(|s| s.style == Style::Points);
+                    let pad = if any_points { 0.02 * (x1 - x0) } else { 0.0 };
+                    (x0 - pad, x1 + pad)
+                }
                 None => (0.0, 1.0),
             };
-            let x_axis = fit_x_axis(&body, &tick_st, x0, x1, plot_w_for(y_area));
+            let x_axis = fit_x_axis(&body, &tick_st, x0, x1, plot_w_for(y_area), k);
             (y_axis, y_area, x_axis)
         }
     };
 
     let mut chart = ChartBuilder::on(&body)
-        .margin_top(MARGIN)
-        .margin_bottom(MARGIN)
-        .margin_left(MARGIN)
-        .margin_right(MARGIN_RIGHT)
+        .margin_top(margin)
+        .margin_bottom(margin)
+        .margin_left(margin)
+        .margin_right(margin_right)
         .x_label_area_size(x_area)
         .y_label_area_size(y_area)
         .build_cartesian_2d(x_axis.clone(), y_axis.clone())
         .map_err(plot_err)?;
 
     let (pw, ph) = chart.plotting_area().dim_in_pixel();
-    let (x_desc, x_desc_st) = fit_text(&body, fig.x_label.trim(), DESC_PX, pw as i32);
-    let (y_desc, y_desc_st) = fit_text(&body, fig.y_label.trim(), DESC_PX, ph as i32);
+    let (x_desc, x_desc_st) = fit_text(&body, fig.x_label.trim(), DESC_PX * kf, pw as i32);
+    let (y_desc, y_desc_st) = fit_text(&body, fig.y_label.trim(), DESC_PX * kf, ph as i32);
     // plotters draws both axis descriptions in one style; use the smaller of the two fits.
     let desc_st = if x_desc_st.font.get_size() <= y_desc_st.font.get_size() {
         x_desc_st
@@ -597,12 +674,12 @@ fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Re
         mesh.x_labels(64)
             .y_labels(64)
             .max_light_lines(64)
-            .set_all_tick_mark_size(TICK_MARK)
+            .set_all_tick_mark_size(tick_mark)
             .label_style(tick_st.clone())
             .axis_desc_style(desc_st)
-            .bold_line_style(BLACK.mix(0.14))
-            .light_line_style(BLACK.mix(0.05))
-            .axis_style(INK.mix(0.9));
+            .bold_line_style(BLACK.mix(0.14).stroke_width(k as u32))
+            .light_line_style(BLACK.mix(0.05).stroke_width(k as u32))
+            .axis_style(INK.mix(0.9).stroke_width(k as u32));
         if !x_desc.is_empty() {
             mesh.x_desc(x_desc);
         }
@@ -620,35 +697,62 @@ fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Re
                 (x_axis.hi, y_axis.hi),
                 (x_axis.hi, y_axis.lo),
             ],
-            INK.mix(0.9),
+            INK.mix(0.9).stroke_width(k as u32),
         ))
         .map_err(plot_err)?;
 
     if let FigureKind::Orbit { clearance } = fig.kind {
-        draw_orbit_frame(&mut chart, clearance, &x_axis, &y_axis)?;
+        draw_orbit_frame(&mut chart, clearance, &x_axis, &y_axis, k)?;
     }
     for (i, (s, runs)) in fig.series.iter().zip(&data).enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         if fig.kind == FigureKind::Spectrum {
-            draw_stems(&mut chart, s, runs, color, &y_axis)?;
+            draw_stems(&mut chart, s, runs, color, &y_axis, k)?;
         } else {
-            draw_series(&mut chart, s, runs, color)?;
+            draw_series(&mut chart, s, runs, color, k)?;
         }
     }
 
-    let has_circle = matches!(fig.kind, FigureKind::Orbit { clearance } if clearance.is_finite() && clearance > 0.0);
+    let has_circle = match fig.kind {
+        FigureKind::Orbit { clearance } => clearance.is_finite() && clearance > 0.0,
+        _ => false,
+    };
     let entries =
         fig.series.iter().filter(|s| !s.label.is_empty()).count() + usize::from(has_circle);
     if entries > 1 {
-        let pos = legend_corner(&data, &x_axis, &y_axis, orbit);
+        // The legend's size as plotters will lay it out, to inset it from the frame by a
+        // scaled gap (plotters' own corner positions use a fixed 5 px).
+        let legend_font = font(LEGEND_PX * kf);
+        let (lmargin, larea) = (10 * k, 34 * k);
+        let mut text = MultiLineText::<(i32, i32), &str>::new((0, 0), &legend_font);
+        if has_circle {
+            text.push_line(CLEARANCE_LABEL);
+        }
+        for s in fig.series.iter().filter(|s| !s.label.is_empty()) {
+            text.push_line(s.label.as_str());
+        }
+        let (tw, th) = text.estimate_dimension().map_err(plot_err)?;
+        let (lw, lh) = (tw + larea + 2 * lmargin, th + 2 * lmargin);
+        let inset = 8 * k;
+        let corner = legend_corner(&data, &x_axis, &y_axis, orbit);
+        let lx = if corner % 2 == 0 {
+            inset
+        } else {
+            pw as i32 - lw - inset
+        };
+        let ly = if corner < 2 {
+            inset
+        } else {
+            ph as i32 - lh - inset
+        };
         chart
             .configure_series_labels()
-            .position(pos)
-            .margin(10)
-            .legend_area_size(34)
-            .label_font(font(LEGEND_PX))
+            .position(SeriesLabelPosition::Coordinate(lx.max(0), ly.max(0)))
+            .margin(lmargin as u32)
+            .legend_area_size(larea as u32)
+            .label_font(legend_font.clone())
             .background_style(WHITE.mix(0.92))
-            .border_style(BLACK.mix(0.35))
+            .border_style(BLACK.mix(0.35).stroke_width(k as u32))
             .draw()
             .map_err(plot_err)?;
     }
@@ -662,6 +766,7 @@ fn fit_x_axis<DB: DrawingBackend>(
     lo: f64,
     hi: f64,
     plot_w: i32,
+    k: i32,
 ) -> Axis {
     let mut target = 10;
     loop {
@@ -674,7 +779,7 @@ fn fit_x_axis<DB: DrawingBackend>(
             .unwrap_or(0);
         let n = ax.major.len().max(1) as f64;
         let spacing = plot_w as f64 * (ax.step / (ax.hi - ax.lo)).min(1.0);
-        if target <= 3 || spacing >= widest as f64 * 1.5 + 12.0 || n <= 2.0 {
+        if target <= 3 || spacing >= widest as f64 * 1.5 + 12.0 * f64::from(k) || n <= 2.0 {
             return ax;
         }
         target -= 1;
@@ -686,9 +791,10 @@ fn draw_orbit_frame<DB: DrawingBackend>(
     clearance: f64,
     x: &Axis,
     y: &Axis,
+    k: i32,
 ) -> Result<()> {
     // Centre lines through the bearing centre.
-    let centre = BLACK.mix(0.3);
+    let centre = BLACK.mix(0.3).stroke_width(k as u32);
     chart
         .plotting_area()
         .draw(&PathElement::new(vec![(x.lo, 0.0), (x.hi, 0.0)], centre))
@@ -704,18 +810,23 @@ fn draw_orbit_frame<DB: DrawingBackend>(
                 (clearance * a.cos(), clearance * a.sin())
             })
             .collect();
-        let st = CLEARANCE.stroke_width(2);
+        let st = CLEARANCE.stroke_width(2 * k as u32);
         chart
             .draw_series(std::iter::once(DashedPathElement::new(
                 circle.into_iter(),
-                9,
-                6,
+                9 * k,
+                6 * k,
                 st,
             )))
             .map_err(plot_err)?
-            .label("clearance circle")
+            .label(CLEARANCE_LABEL)
             .legend(move |(px, py)| {
-                DashedPathElement::new(vec![(px, py), (px + 24, py)].into_iter(), 7, 4, st)
+                DashedPathElement::new(
+                    vec![(px, py), (px + 24 * k, py)].into_iter(),
+                    7 * k,
+                    4 * k,
+                    st,
+                )
             });
     }
     Ok(())
@@ -726,8 +837,9 @@ fn draw_series<DB: DrawingBackend>(
     s: &Series,
     runs: &[Vec<(f64, f64)>],
     color: RGBColor,
+    k: i32,
 ) -> Result<()> {
-    let line = color.stroke_width(2);
+    let line = color.stroke_width(2 * k as u32);
     let fill = color.filled();
     let labelled = !s.label.is_empty();
     match s.style {
@@ -736,30 +848,36 @@ fn draw_series<DB: DrawingBackend>(
                 .draw_series(runs.iter().map(|r| PathElement::new(r.clone(), line)))
                 .map_err(plot_err)?;
             if labelled {
-                anno.label(s.label.as_str())
-                    .legend(move |(px, py)| PathElement::new(vec![(px, py), (px + 24, py)], line));
+                anno.label(s.label.as_str()).legend(move |(px, py)| {
+                    PathElement::new(vec![(px, py), (px + 24 * k, py)], line)
+                });
             }
         }
         Style::Dashed => {
             let anno = chart
                 .draw_series(
                     runs.iter()
-                        .map(|r| DashedPathElement::new(r.clone().into_iter(), 8, 5, line)),
+                        .map(|r| DashedPathElement::new(r.clone().into_iter(), 8 * k, 5 * k, line)),
                 )
                 .map_err(plot_err)?;
             if labelled {
                 anno.label(s.label.as_str()).legend(move |(px, py)| {
-                    DashedPathElement::new(vec![(px, py), (px + 24, py)].into_iter(), 7, 4, line)
+                    DashedPathElement::new(
+                        vec![(px, py), (px + 24 * k, py)].into_iter(),
+                        7 * k,
+                        4 * k,
+                        line,
+                    )
                 });
             }
         }
         Style::Points => {
             let anno = chart
-                .draw_series(runs.iter().flatten().map(|&p| Circle::new(p, 3, fill)))
+                .draw_series(runs.iter().flatten().map(|&p| Circle::new(p, 3 * k, fill)))
                 .map_err(plot_err)?;
             if labelled {
                 anno.label(s.label.as_str())
-                    .legend(move |(px, py)| Circle::new((px + 12, py), 4, fill));
+                    .legend(move |(px, py)| Circle::new((px + 12 * k, py), 4 * k, fill));
             }
         }
     }
@@ -773,9 +891,10 @@ fn draw_stems<DB: DrawingBackend>(
     runs: &[Vec<(f64, f64)>],
     color: RGBColor,
     y: &Axis,
+    k: i32,
 ) -> Result<()> {
     let base = if y.log { y.lo } else { 0.0 };
-    let line = color.stroke_width(2);
+    let line = color.stroke_width(2 * k as u32);
     let fill = color.filled();
     let labelled = !s.label.is_empty();
     let pts = || runs.iter().flatten().copied();
@@ -787,34 +906,45 @@ fn draw_stems<DB: DrawingBackend>(
                 )
                 .map_err(plot_err)?;
             if labelled {
-                anno.label(s.label.as_str())
-                    .legend(move |(px, py)| PathElement::new(vec![(px, py), (px + 24, py)], line));
+                anno.label(s.label.as_str()).legend(move |(px, py)| {
+                    PathElement::new(vec![(px, py), (px + 24 * k, py)], line)
+                });
             }
         }
         Style::Points => {
-            let thin = color.stroke_width(1);
+            let thin = color.stroke_width(k as u32);
             chart
                 .draw_series(
                     pts().map(|(px, py)| PathElement::new(vec![(px, base), (px, py)], thin)),
                 )
                 .map_err(plot_err)?;
             let anno = chart
-                .draw_series(pts().map(|p| Circle::new(p, 4, fill)))
+                .draw_series(pts().map(|p| Circle::new(p, 4 * k, fill)))
                 .map_err(plot_err)?;
             if labelled {
                 anno.label(s.label.as_str())
-                    .legend(move |(px, py)| Circle::new((px + 12, py), 4, fill));
+                    .legend(move |(px, py)| Circle::new((px + 12 * k, py), 4 * k, fill));
             }
         }
         Style::Dashed => {
             let anno = chart
                 .draw_series(pts().map(|(px, py)| {
-                    DashedPathElement::new(vec![(px, base), (px, py)].into_iter(), 6, 4, line)
+                    DashedPathElement::new(
+                        vec![(px, base), (px, py)].into_iter(),
+                        6 * k,
+                        4 * k,
+                        line,
+                    )
                 }))
                 .map_err(plot_err)?;
             if labelled {
                 anno.label(s.label.as_str()).legend(move |(px, py)| {
-                    DashedPathElement::new(vec![(px, py), (px + 24, py)].into_iter(), 7, 4, line)
+                    DashedPathElement::new(
+                        vec![(px, py), (px + 24 * k, py)].into_iter(),
+                        7 * k,
+                        4 * k,
+                        line,
+                    )
                 });
             }
         }
@@ -822,13 +952,9 @@ fn draw_stems<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The corner of the plot with the fewest data points, for the legend.
-fn legend_corner(
-    data: &[Vec<Vec<(f64, f64)>>],
-    x: &Axis,
-    y: &Axis,
-    orbit: bool,
-) -> SeriesLabelPosition {
+/// The corner of the plot with the fewest data points, for the legend: 0 upper left,
+/// 1 upper right, 2 lower left, 3 lower right.
+fn legend_corner(data: &[Vec<Vec<(f64, f64)>>], x: &Axis, y: &Axis, orbit: bool) -> usize {
     let mut count = [0usize; 4]; // UL, UR, LL, LR
     for &(px, py) in data.iter().flatten().flatten() {
         let (tx, ty) = (x.frac(px), y.frac(py));
@@ -853,10 +979,5 @@ fn legend_corner(
     // circle leaves the right-hand corners free.
     let order: [usize; 4] = if orbit { [1, 3, 0, 2] } else { [1, 0, 3, 2] };
     let best = order.iter().copied().min_by_key(|&i| count[i]).unwrap_or(1);
-    match best {
-        0 => SeriesLabelPosition::UpperLeft,
-        2 => SeriesLabelPosition::LowerLeft,
-        3 => SeriesLabelPosition::LowerRight,
-        _ => SeriesLabelPosition::UpperRight,
-    }
+    best
 }

@@ -9,11 +9,16 @@
 //! coefficients needs a rich, well-conditioned design: the x and y forces must not be
 //! coherent (else Δx and Δy move in a fixed ratio and the x- and y-columns of the regression
 //! are collinear), displacement and velocity must not stay in quadrature at a single
-//! frequency per direction for the nonlinear terms, and no force may sit on the synchronous
-//! 1× line or the 0.48× oil-whirl line, which free motion fills by itself. whirl's default:
-//! x at 0.31× and y at 0.73× running speed — incommensurate with each other and with 1× and
-//! 0.5×, so that over the 64 revolutions of a τ = 400 record the pair (Δx, Δy) sweeps the
-//! whole plane of the orbit and the products of the nonlinear basis stay independent.
+//! frequency per direction for the nonlinear terms, and neither the forces nor the
+//! combination tones a nonlinear film makes of them (m f₁ + n f₂, |m| + |n| ≤ 4) may fall on
+//! the 0.43×–0.52× band where oil whirl appears, or the spectrum could not tell forced
+//! motion from whirl. whirl's default: x at 0.31× and y at 0.67× running speed. Their
+//! combinations to fourth order nearest the whirl band are 0.36× (f₂ − f₁) and 0.62× (2f₁)
+//! (then 0.26×, 0.72×, 0.93×, 0.98×, 1.03×…), they are not harmonics of each other, and over
+//! the 64 revolutions of a τ = 400 record the pair (Δx, Δy) sweeps the whole plane of the
+//! orbit, so the products of the nonlinear basis stay independent. (A search over pairs of
+//! orders in steps of 0.01 finds no pair that keeps fourth-order tones further than 0.08×
+//! from that band.)
 
 /// Frequency of a sinusoid: absolute, or a multiple of the running speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,10 +63,10 @@ pub enum Excitation {
 }
 
 /// The paper preset's frequencies as multiples of running speed (see the module docs).
-pub const PAPER_ORDERS: [f64; 2] = [0.31, 0.73];
+pub const PAPER_ORDERS: [f64; 2] = [0.31, 0.67];
 
 impl Excitation {
-    /// The paper's excitation: W/2 in x at 0.31× and W/2 in y at 0.73× running speed.
+    /// The paper's excitation: W/2 in x at 0.31× and W/2 in y at 0.67× running speed.
     pub fn paper(load: f64) -> Excitation {
         let s = |k: f64| Sinusoid {
             amplitude: 0.5 * load,
