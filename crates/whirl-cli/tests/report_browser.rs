@@ -270,6 +270,15 @@ fn chromium(bin: &Path, work: &Path, tag: &str, extra: &[String], url: &str) -> 
     run
 }
 
+/// The console messages in Chromium's `--enable-logging=stderr` output (`…:CONSOLE…] "msg",
+/// source: …`, whatever their level) and uncaught errors.
+fn console_lines(stderr: &str) -> Vec<&str> {
+    stderr
+        .lines()
+        .filter(|l| l.contains(":CONSOLE") || l.contains("Uncaught"))
+        .collect()
+}
+
 /// The value of `name="…"` on the `<body …>` tag of a dumped DOM.
 fn body_attr(dom: &str, name: &str) -> Option<String> {
     let start = dom.find("<body")?;
@@ -350,20 +359,66 @@ fn report_loads_in_headless_chromium() {
         "every image must decode"
     );
     assert_eq!(js_errors.as_deref(), Some("0"), "script errors on the page");
-    let console_errors: Vec<&str> = run
-        .stderr
-        .lines()
-        .filter(|l| {
-            (l.contains("CONSOLE") && (l.contains("ERROR") || l.contains("Uncaught")))
-                || l.contains("Uncaught")
-                || (l.contains("Failed to load resource") && l.contains("file://"))
-        })
-        .collect();
+    let console = console_lines(&run.stderr);
     assert!(
-        console_errors.is_empty(),
-        "console errors:\n{}",
-        console_errors.join("\n")
+        console.is_empty(),
+        "the page logged to the console (it should be silent):\n{}",
+        console.join("\n")
     );
+
+    // 1b. Control: a page with an undecodable image and a script error must be caught by the
+    // same checks, or the checks above prove nothing.
+    let bad_dir = work.join("bad");
+    std::fs::create_dir_all(&bad_dir).unwrap();
+    std::fs::write(bad_dir.join("broken.svg"), "this is not an image").unwrap();
+    let bad = Report {
+        title: "control".into(),
+        subtitle: String::new(),
+        sections: vec![Section {
+            title: "broken".into(),
+            blocks: vec![Block::Figure {
+                id: "broken".into(),
+                caption: "undecodable".into(),
+            }],
+        }],
+    };
+    let bad_index = write_html(&bad, &bad_dir).unwrap();
+    let page = std::fs::read_to_string(&bad_index).unwrap().replace(
+        "</body>",
+        "<script>whirlNoSuchFunction();</script>\n</body>",
+    );
+    std::fs::write(&bad_index, page).unwrap();
+    let ctl = chromium(
+        &bin,
+        &work,
+        "control",
+        &[
+            "--dump-dom".to_string(),
+            "--enable-logging=stderr".to_string(),
+            "--v=0".to_string(),
+        ],
+        &file_url(&bad_index),
+    );
+    assert_eq!(
+        body_attr(&ctl.stdout, "data-images-loaded").as_deref(),
+        Some("0")
+    );
+    assert_eq!(
+        body_attr(&ctl.stdout, "data-images-total").as_deref(),
+        Some("1")
+    );
+    assert_eq!(
+        body_attr(&ctl.stdout, "data-js-errors").as_deref(),
+        Some("1")
+    );
+    if console_lines(&ctl.stderr).is_empty() {
+        println!(
+            "report_browser: note: this Chromium logs no console messages to stderr; the \
+             script-error check rests on data-js-errors"
+        );
+    } else {
+        println!("report_browser: control page caught (console on stderr, data-js-errors, images)");
+    }
 
     // 2. A screenshot of the whole page.
     let shot = dir.join("screenshot.png");

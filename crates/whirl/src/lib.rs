@@ -42,6 +42,7 @@ pub mod orbit_io;
 pub mod spectrum;
 pub mod stability;
 pub mod statics;
+pub mod study;
 pub mod sweep;
 pub mod taylor;
 pub mod transient;

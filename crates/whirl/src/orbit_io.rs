@@ -155,7 +155,7 @@ pub fn read_csv(input: impl BufRead) -> Result<Record, RecordError> {
     let dt = (r.t[r.t.len() - 1] - r.t[0]) / (r.t.len() - 1) as f64;
     for k in 1..r.t.len() {
         let d = r.t[k] - r.t[k - 1];
-        if !(d > 0.0) || (d - dt).abs() > 1e-6 * dt.abs() + 1e-12 {
+        if d.is_nan() || d <= 0.0 || (d - dt).abs() > 1e-6 * dt.abs() + 1e-12 {
             return Err(RecordError::BadTime {
                 row: k + 2,
                 dt: d,

@@ -47,7 +47,9 @@ pub enum FigureKind {
     /// radius `clearance` centred at 0 (no circle when `clearance` is not positive).
     /// `log_y` is ignored.
     Orbit { clearance: f64 },
-    /// An amplitude spectrum: x = order (×), y = amplitude, one vertical stem per point.
+    /// An amplitude spectrum: x = order (×), y = amplitude, one vertical stem per point
+    /// from 0 (or the lowest decade when `log_y`); `Points` adds a marker on each stem,
+    /// `Dashed` dashes them.
     Spectrum,
 }
 
@@ -813,7 +815,7 @@ fn draw_orbit_frame<DB: DrawingBackend>(
         let st = CLEARANCE.stroke_width(2 * k as u32);
         chart
             .draw_series(std::iter::once(DashedPathElement::new(
-                circle.into_iter(),
+                circle,
                 9 * k,
                 6 * k,
                 st,
@@ -821,12 +823,7 @@ fn draw_orbit_frame<DB: DrawingBackend>(
             .map_err(plot_err)?
             .label(CLEARANCE_LABEL)
             .legend(move |(px, py)| {
-                DashedPathElement::new(
-                    vec![(px, py), (px + 24 * k, py)].into_iter(),
-                    7 * k,
-                    4 * k,
-                    st,
-                )
+                DashedPathElement::new(vec![(px, py), (px + 24 * k, py)], 7 * k, 4 * k, st)
             });
     }
     Ok(())
@@ -857,17 +854,12 @@ fn draw_series<DB: DrawingBackend>(
             let anno = chart
                 .draw_series(
                     runs.iter()
-                        .map(|r| DashedPathElement::new(r.clone().into_iter(), 8 * k, 5 * k, line)),
+                        .map(|r| DashedPathElement::new(r.clone(), 8 * k, 5 * k, line)),
                 )
                 .map_err(plot_err)?;
             if labelled {
                 anno.label(s.label.as_str()).legend(move |(px, py)| {
-                    DashedPathElement::new(
-                        vec![(px, py), (px + 24 * k, py)].into_iter(),
-                        7 * k,
-                        4 * k,
-                        line,
-                    )
+                    DashedPathElement::new(vec![(px, py), (px + 24 * k, py)], 7 * k, 4 * k, line)
                 });
             }
         }
@@ -929,22 +921,12 @@ fn draw_stems<DB: DrawingBackend>(
         Style::Dashed => {
             let anno = chart
                 .draw_series(pts().map(|(px, py)| {
-                    DashedPathElement::new(
-                        vec![(px, base), (px, py)].into_iter(),
-                        6 * k,
-                        4 * k,
-                        line,
-                    )
+                    DashedPathElement::new(vec![(px, base), (px, py)], 6 * k, 4 * k, line)
                 }))
                 .map_err(plot_err)?;
             if labelled {
                 anno.label(s.label.as_str()).legend(move |(px, py)| {
-                    DashedPathElement::new(
-                        vec![(px, py), (px + 24 * k, py)].into_iter(),
-                        7 * k,
-                        4 * k,
-                        line,
-                    )
+                    DashedPathElement::new(vec![(px, py), (px + 24 * k, py)], 7 * k, 4 * k, line)
                 });
             }
         }
