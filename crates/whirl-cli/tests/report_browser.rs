@@ -584,3 +584,120 @@ fn figures_survive_degenerate_input() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+/// `whirl study --quick` end to end: the outputs exist and parse, hold the values the library
+/// gives when called directly, and the report renders every figure in headless Chromium.
+#[test]
+fn study_quick_end_to_end() {
+    let dir = fresh_dir("study-quick");
+    let status = Command::new(env!("CARGO_BIN_EXE_whirl"))
+        .args(["study", "--quick", "--out"])
+        .arg(&dir)
+        .stdin(Stdio::null())
+        .status()
+        .expect("run whirl study");
+    assert!(status.success(), "whirl study --quick failed: {status}");
+    for f in [
+        "index.html",
+        "summary.json",
+        "speeds_sommerfeld.csv",
+        "speeds_reynolds.csv",
+        "mesh_study.csv",
+        "fig07_midplane_pressure.svg",
+        "fig07_midplane_pressure.png",
+        "fig12_k_xy.svg",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    // The 2π film at 1000 rpm, against the library called directly.
+    let case = whirl::Case::rk2000();
+    let omega = 1000.0 * std::f64::consts::TAU / 60.0;
+    let mut f = whirl::film::build(
+        whirl::FilmKind::Reynolds,
+        whirl::Cavitation::Sommerfeld,
+        &case.bearing,
+        &case.lubricant,
+        case.film.grid,
+    )
+    .unwrap();
+    let p = whirl::statics::EquilibriumSolver::default()
+        .solve(
+            f.as_mut(),
+            &case.bearing,
+            &case.lubricant,
+            case.rotor.load_vector(),
+            omega,
+        )
+        .unwrap();
+    let rows = summary["films"]["sommerfeld"]["rows"].as_array().unwrap();
+    let row = rows
+        .iter()
+        .find(|r| (r["speed_rpm"].as_f64().unwrap() - 1000.0).abs() < 1e-6)
+        .unwrap();
+    assert!((row["eccentricity"].as_f64().unwrap() - p.eccentricity_ratio).abs() < 1e-9);
+    assert!((row["sommerfeld"].as_f64().unwrap() - p.sommerfeld_number).abs() < 1e-12);
+    let claims = summary["claims"].as_array().unwrap();
+    let kappa = claims.iter().find(|c| c["id"] == "kappa0").unwrap();
+    assert!((kappa["value"].as_f64().unwrap() - p.eccentricity_ratio).abs() < 1e-9);
+    assert!(claims.len() >= 8, "claims table has {} rows", claims.len());
+    // Every figure file referenced by the page exists, as SVG and PNG.
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let ids: Vec<&str> = html
+        .match_indices("src=\"")
+        .map(|(i, _)| &html[i + 5..i + 5 + html[i + 5..].find('"').unwrap()])
+        .collect();
+    assert!(ids.len() >= 30, "{} figures", ids.len());
+    for src in &ids {
+        assert!(dir.join(src).is_file(), "{src} missing");
+        assert!(
+            dir.join(src.replace(".svg", ".png")).is_file(),
+            "{src} PNG missing"
+        );
+    }
+    let Some(bin) = find_chromium() else {
+        if std::env::var("WHIRL_REQUIRE_BROWSER").as_deref() == Ok("1") {
+            panic!("study_quick_end_to_end: WHIRL_REQUIRE_BROWSER=1 but no Chromium on PATH");
+        }
+        println!("study_quick_end_to_end: browser check SKIPPED — no Chromium on PATH (set WHIRL_REQUIRE_BROWSER=1 to require it)");
+        let _ = std::fs::remove_dir_all(&dir);
+        return;
+    };
+    let work = fresh_dir("study-quick-chromium");
+    let run = chromium(
+        &bin,
+        &work,
+        "study",
+        &[
+            "--dump-dom".to_string(),
+            "--enable-logging=stderr".to_string(),
+            "--v=0".to_string(),
+        ],
+        &file_url(&dir.join("index.html")),
+    );
+    let loaded: usize = body_attr(&run.stdout, "data-images-loaded")
+        .expect("marked body")
+        .parse()
+        .unwrap();
+    let total: usize = body_attr(&run.stdout, "data-images-total")
+        .expect("marked body")
+        .parse()
+        .unwrap();
+    assert_eq!(total, ids.len());
+    assert_eq!(
+        loaded, total,
+        "every figure of the study report must render"
+    );
+    assert_eq!(
+        body_attr(&run.stdout, "data-js-errors").as_deref(),
+        Some("0")
+    );
+    assert!(
+        console_lines(&run.stderr).is_empty(),
+        "console: {:?}",
+        console_lines(&run.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&work);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -821,3 +821,41 @@ pub fn claims(study: &Study) -> Vec<Claim> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small(case: &Case) -> Study {
+        let options = StudyOptions {
+            speeds: vec![1000.0 * RPM, 2000.0 * RPM],
+            films: vec![Cavitation::Sommerfeld],
+            map: MapResolution {
+                eccentricity_nodes: 32,
+                direction_nodes: 16,
+                top: 0.985,
+            },
+            tau_end: 60.0,
+            mesh_around: vec![40, 60],
+            mesh_along: vec![6, 10],
+            ..StudyOptions::paper()
+        };
+        Study::run(case, &options, &|_, _| {}).unwrap()
+    }
+
+    /// The claims table is computed: a thicker oil moves the 1000 rpm equilibrium, and the
+    /// κ₀ claim moves with it (value and verdict).
+    #[test]
+    fn claims_follow_the_inputs() {
+        let base = Case::rk2000();
+        let find = |s: &Study| claims(s).into_iter().find(|c| c.id == "kappa0").unwrap();
+        let a = find(&small(&base));
+        let mut thick = base.clone();
+        thick.lubricant.viscosity *= 3.0;
+        let b = find(&small(&thick));
+        assert_eq!(a.verdict, Verdict::Agrees, "{a:?}");
+        assert!(b.value.unwrap() < a.value.unwrap() - 0.05, "{a:?} → {b:?}");
+        assert_ne!(a.verdict, b.verdict);
+        assert_ne!(a.ours, b.ours);
+    }
+}
