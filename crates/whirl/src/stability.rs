@@ -15,9 +15,8 @@
 //! bisection with a fresh equilibrium and fresh coefficients at each trial speed.
 
 use crate::case::Case;
-use crate::film;
 use crate::linear::{LinearCoefficients, Perturbation};
-use crate::statics::{EquilibriumSolver, StaticsError};
+use crate::statics::StaticsError;
 use rayon::prelude::*;
 use rustfft::num_complex::Complex64;
 
@@ -129,21 +128,7 @@ pub struct StabilityReport {
 
 /// The stability of the case's journal at spin speed ω.
 pub fn at_speed(case: &Case, omega: f64) -> Result<StabilityPoint, StaticsError> {
-    let spec = &case.film;
-    let mut f = film::build(
-        spec.kind,
-        spec.cavitation,
-        &case.bearing,
-        &case.lubricant,
-        spec.grid,
-    )?;
-    let p = EquilibriumSolver::default().solve(
-        f.as_mut(),
-        &case.bearing,
-        &case.lubricant,
-        case.rotor.load_vector(),
-        omega,
-    )?;
+    let (mut f, p) = crate::sweep::equilibrium(case, omega)?;
     let k = Perturbation::default().coefficients(f.as_mut(), &p.state(), omega)?;
     let ev = eigenvalues(case.rotor.mass, &k);
     let lead = ev[0];

@@ -41,6 +41,30 @@ fn report(
     })
 }
 
+/// Plans the case's film and finds its static equilibrium under the case's load at ω; the
+/// film comes back for more work at that point.
+pub fn equilibrium(
+    case: &Case,
+    omega: f64,
+) -> Result<(Box<dyn film::FilmModel>, OperatingPoint), StaticsError> {
+    let spec = &case.film;
+    let mut f = film::build(
+        spec.kind,
+        spec.cavitation,
+        &case.bearing,
+        &case.lubricant,
+        spec.grid,
+    )?;
+    let p = EquilibriumSolver::default().solve(
+        f.as_mut(),
+        &case.bearing,
+        &case.lubricant,
+        case.rotor.load_vector(),
+        omega,
+    )?;
+    Ok((f, p))
+}
+
 /// The static equilibrium under the case's load at each of its speeds.
 pub fn equilibria(
     case: &Case,
@@ -49,21 +73,7 @@ pub fn equilibria(
     case.speeds
         .par_iter()
         .map(|&omega| {
-            let spec = &case.film;
-            let mut film = film::build(
-                spec.kind,
-                spec.cavitation,
-                &case.bearing,
-                &case.lubricant,
-                spec.grid,
-            )?;
-            let point = EquilibriumSolver::default().solve(
-                film.as_mut(),
-                &case.bearing,
-                &case.lubricant,
-                case.rotor.load_vector(),
-                omega,
-            )?;
+            let (mut film, point) = equilibrium(case, omega)?;
             Ok(report(film.as_mut(), case, point, with_coefficients)?)
         })
         .collect()

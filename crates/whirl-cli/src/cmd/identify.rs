@@ -6,9 +6,8 @@ use anyhow::{Context, Result};
 use serde_json::{json, Map, Value};
 use whirl::identify::{Conditions, Derivatives, Identification, Identifier};
 use whirl::monomial::{Basis, Expansion, Monomial};
-use whirl::statics::EquilibriumSolver;
+use whirl::taylor;
 use whirl::units::{self, Quantity};
-use whirl::{film, taylor};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct Args {
@@ -130,28 +129,12 @@ pub fn run(args: &Args) -> Result<()> {
             ])
         }
         None => {
-            let spec = &case.film;
-            let mut f = film::build(
-                spec.kind,
-                spec.cavitation,
-                &case.bearing,
-                &case.lubricant,
-                spec.grid,
-            )?;
-            let p = EquilibriumSolver::default()
-                .solve(
-                    f.as_mut(),
-                    &case.bearing,
-                    &case.lubricant,
-                    case.rotor.load_vector(),
-                    omega,
+            let (_, p) = whirl::sweep::equilibrium(&case, omega).with_context(|| {
+                format!(
+                    "static position from the case's equilibrium at {:.0} rpm",
+                    rpm(omega)
                 )
-                .with_context(|| {
-                    format!(
-                        "static position from the case's equilibrium at {:.0} rpm",
-                        rpm(omega)
-                    )
-                })?;
+            })?;
             Some([p.x, p.y])
         }
     };
@@ -212,21 +195,7 @@ pub fn run(args: &Args) -> Result<()> {
 pub fn run_taylor(args: &TaylorArgs) -> Result<()> {
     let case = args.case.case()?;
     let omega = case.speed();
-    let spec = &case.film;
-    let mut f = film::build(
-        spec.kind,
-        spec.cavitation,
-        &case.bearing,
-        &case.lubricant,
-        spec.grid,
-    )?;
-    let p = EquilibriumSolver::default().solve(
-        f.as_mut(),
-        &case.bearing,
-        &case.lubricant,
-        case.rotor.load_vector(),
-        omega,
-    )?;
+    let (mut f, p) = whirl::sweep::equilibrium(&case, omega)?;
     let t = taylor::taylor(
         f.as_mut(),
         &p.state(),

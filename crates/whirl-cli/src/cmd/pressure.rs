@@ -4,9 +4,7 @@ use crate::case_args::{rpm, CaseArgs};
 use crate::table::Table;
 use anyhow::{Context, Result};
 use std::io::Write;
-use whirl::film;
 use whirl::grid_study::{grid_study, Refine};
-use whirl::statics::EquilibriumSolver;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct Args {
@@ -31,21 +29,7 @@ pub fn run(args: &Args) -> Result<()> {
     let case = args.case.case()?;
     let omega = case.speed();
     let spec = &case.film;
-    let mut f = film::build(
-        spec.kind,
-        spec.cavitation,
-        &case.bearing,
-        &case.lubricant,
-        spec.grid,
-    )?;
-    let point = EquilibriumSolver::default()
-        .solve(
-            f.as_mut(),
-            &case.bearing,
-            &case.lubricant,
-            case.rotor.load_vector(),
-            omega,
-        )
+    let (mut f, point) = whirl::sweep::equilibrium(&case, omega)
         .with_context(|| format!("equilibrium at {:.1} rpm", rpm(omega)))?;
     if args.grid_study {
         let refine = match args.refine.as_str() {
