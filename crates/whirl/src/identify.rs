@@ -497,6 +497,51 @@ impl Identification {
         (k, cm)
     }
 
+    /// The paper's parameters (Eqs. 11–12) under the equal-split convention, nondimensional:
+    /// names like `k_xx0`, `k_xxy`, `k_xyxx`, `c_yy0`, `c_yxyy` (force direction, displacement or
+    /// velocity direction, then the monomial of Eq. 11/12 it multiplies). Only pure
+    /// displacement and pure velocity terms have a place in the paper's form.
+    pub fn paper_parameters(&self) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        let dirs = ["x", "y"];
+        for i in 0..2 {
+            for (kk, m) in self.terms.iter().enumerate() {
+                let (off, letter) = if m.is_displacement() {
+                    (0, "k")
+                } else if m.is_velocity() {
+                    (2, "c")
+                } else {
+                    continue;
+                };
+                let present = (0..2).filter(|&j| m.0[off + j] > 0).count() as f64;
+                for j in 0..2 {
+                    if m.0[off + j] == 0 {
+                        continue;
+                    }
+                    let rest = Monomial(std::array::from_fn(|t| {
+                        if t == off + j {
+                            m.0[t] - 1
+                        } else {
+                            m.0[t]
+                        }
+                    }));
+                    let (d, v) = rest.letters();
+                    let tail = if off == 0 { d } else { v };
+                    let tail = if tail.is_empty() {
+                        "0".to_string()
+                    } else {
+                        tail
+                    };
+                    out.push((
+                        format!("{letter}_{}{}{tail}", dirs[i], dirs[j]),
+                        self.coefficients[i][kk] / present,
+                    ));
+                }
+            }
+        }
+        out
+    }
+
     /// Largest |K_ij(t) − K_ij0| and |C_ij(t) − C_ij0| over the fitted samples.
     pub fn variation_along_orbit(&self) -> (Matrix2, Matrix2) {
         let (k0, c0) = (self.stiffness_nd(), self.damping_nd());

@@ -858,4 +858,13 @@ mod tests {
         assert_ne!(a.verdict, b.verdict);
         assert_ne!(a.ours, b.ours);
     }
+
+    /// Running the study twice gives the same numbers (parallel sweeps are deterministic).
+    #[test]
+    fn study_is_reproducible() {
+        let case = Case::rk2000();
+        let (a, b) = (small(&case), small(&case));
+        assert_eq!(claims(&a), claims(&b));
+        assert_eq!(a.films, b.films);
+    }
 }

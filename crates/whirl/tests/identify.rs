@@ -465,3 +465,22 @@ fn bad_records_and_designs_are_refused() {
         .unwrap_err();
     assert!(e.to_string().contains("mass"), "{e}");
 }
+
+/// The paper's notation reproduces the monomial coefficients: summing the parameters that
+/// multiply the same monomial gives its coefficient back.
+#[test]
+fn paper_notation_sums_back_to_the_monomials() {
+    let (mut film, case, omega) = known_model();
+    let orbit = simulate_known(&mut film, &case, omega, 0.4);
+    let id = Identifier::default()
+        .identify(&record(&orbit, true), &conditions(&case, omega, film.q0))
+        .unwrap();
+    let p: std::collections::HashMap<String, f64> = id.paper_parameters().into_iter().collect();
+    assert_eq!(p.len(), 2 * 24, "24 paper parameters per force component");
+    let xy = id.coefficient(0, Monomial([1, 1, 0, 0]));
+    assert!(
+        (p["k_xxy"] + p["k_xyx"] - xy).abs() < 1e-12 && (p["k_xxy"] - p["k_xyx"]).abs() < 1e-12
+    );
+    assert!((p["k_xx0"] - id.coefficient(0, Monomial([1, 0, 0, 0]))).abs() < 1e-15);
+    assert!((p["c_yyyy"] - id.coefficient(1, Monomial([0, 0, 0, 3]))).abs() < 1e-15);
+}

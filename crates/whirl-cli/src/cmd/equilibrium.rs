@@ -20,6 +20,19 @@ pub struct Args {
     pub json: bool,
 }
 
+/// `v` with `digits` decimals, without a minus sign on a value that rounds to zero.
+fn fixed(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
 /// Parses a comma list of eccentricity ratios.
 fn eccentricities(text: &str) -> Result<Vec<f64>> {
     text.split(',')
@@ -144,7 +157,7 @@ pub fn run(args: &Args, with_coefficients: bool) -> Result<()> {
             let nd = r.coefficients_nd.as_ref().expect("asked for");
             let mut row = vec![format!("{:.0}", rpm(r.point.omega))];
             for m in [&nd.stiffness, &nd.damping] {
-                row.extend(m.iter().flatten().map(|v| format!("{v:.4}")));
+                row.extend(m.iter().flatten().map(|v| fixed(*v, 4)));
             }
             t.row(row);
         }
@@ -156,18 +169,8 @@ pub fn run(args: &Args, with_coefficients: bool) -> Result<()> {
         for r in &reports {
             let k = r.coefficients.as_ref().expect("asked for");
             let mut row = vec![format!("{:.0}", rpm(r.point.omega))];
-            row.extend(
-                k.stiffness
-                    .iter()
-                    .flatten()
-                    .map(|v| format!("{:.4}", v * 1e-6)),
-            );
-            row.extend(
-                k.damping
-                    .iter()
-                    .flatten()
-                    .map(|v| format!("{:.4}", v * 1e-3)),
-            );
+            row.extend(k.stiffness.iter().flatten().map(|v| fixed(v * 1e-6, 4)));
+            row.extend(k.damping.iter().flatten().map(|v| fixed(v * 1e-3, 4)));
             t.row(row);
         }
         print!("{}", t.render());

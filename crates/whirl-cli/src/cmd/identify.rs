@@ -103,6 +103,15 @@ fn identification_json(id: &Identification) -> Value {
     if id.basis == Basis::Full {
         v["terms"] = terms;
     }
+    let paper: Map<String, Value> = id
+        .paper_parameters()
+        .into_iter()
+        .map(|(k, x)| (k, json!(x)))
+        .collect();
+    v["paper_notation"] = json!({
+        "convention": "a monomial shared by several of the paper's parameters is split equally between them (the minimum-norm solution of Eqs. 11-12)",
+        "parameters": paper,
+    });
     v
 }
 

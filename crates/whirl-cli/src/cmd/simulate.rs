@@ -31,8 +31,8 @@ pub struct Args {
     /// trbdf2 | dopri5
     #[arg(long, default_value = "trbdf2")]
     pub scheme: Scheme,
-    /// Relative tolerance of the integrator.
-    #[arg(long, default_value_t = 1e-6)]
+    /// Relative tolerance of the integrator (absolute: rtol·c and rtol·cω).
+    #[arg(long, default_value_t = 1e-5)]
     pub rtol: f64,
     /// Contact threshold ε_max.
     #[arg(long, default_value_t = 0.95)]

@@ -117,6 +117,7 @@ pub struct Simulation {
     /// Output interval in τ.
     pub dtau: f64,
     /// Relative tolerance; absolute tolerances are rtol·c (positions) and rtol·cω (velocities).
+    /// Default 1e-5: a τ = 400 whirl orbit then agrees with a 1e-6 run to ~2e-4 of c.
     pub rtol: f64,
     /// Contact threshold ε_max.
     pub max_eccentricity: f64,
@@ -130,7 +131,7 @@ impl Default for Simulation {
             scheme: Scheme::TrBdf2,
             tau_end: 400.0,
             dtau: 0.4,
-            rtol: 1e-6,
+            rtol: 1e-5,
             max_eccentricity: 0.95,
             fixed_dtau_step: None,
         }
