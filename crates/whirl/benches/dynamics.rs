@@ -16,23 +16,7 @@ fn benches(c: &mut Criterion) {
     for cav in [Cavitation::Sommerfeld, Cavitation::Reynolds] {
         let mut case = Case::rk2000();
         case.film.cavitation = cav;
-        let mut direct = film::build(
-            FilmKind::Reynolds,
-            cav,
-            &case.bearing,
-            &case.lubricant,
-            case.film.grid,
-        )
-        .unwrap();
-        let eq = EquilibriumSolver::default()
-            .solve(
-                direct.as_mut(),
-                &case.bearing,
-                &case.lubricant,
-                case.rotor.load_vector(),
-                omega,
-            )
-            .unwrap();
+        let (mut direct, eq) = whirl::sweep::equilibrium(&case, omega).unwrap();
         let exc = Excitation::paper(case.rotor.load);
         let planned = plan_film(&case, FilmEvaluation::Map(MapResolution::default())).unwrap();
         c.bench_function(&format!("film_map_build/{}", cav.name()), |b| {

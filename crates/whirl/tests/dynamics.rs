@@ -151,23 +151,7 @@ fn free_decay(
 ) -> ((f64, f64), (f64, f64)) {
     let case = rk2000(cav);
     let omega = rpm * RPM;
-    let mut f = film::build(
-        FilmKind::Reynolds,
-        cav,
-        &case.bearing,
-        &case.lubricant,
-        case.film.grid,
-    )
-    .unwrap();
-    let eq = EquilibriumSolver::default()
-        .solve(
-            f.as_mut(),
-            &case.bearing,
-            &case.lubricant,
-            case.rotor.load_vector(),
-            omega,
-        )
-        .unwrap();
+    let (mut f, eq) = whirl::sweep::equilibrium(&case, omega).unwrap();
     let kc = Perturbation::default()
         .coefficients(f.as_mut(), &eq.state(), omega)
         .unwrap();
@@ -245,23 +229,7 @@ fn threshold_speed_separates_decay_from_growth() {
         .expect("a threshold between 5000 and 8000 rpm");
     for (factor, grows) in [(0.96, false), (1.04, true)] {
         let omega = ws * factor;
-        let mut f = film::build(
-            FilmKind::Reynolds,
-            Cavitation::Reynolds,
-            &case.bearing,
-            &case.lubricant,
-            case.film.grid,
-        )
-        .unwrap();
-        let eq = EquilibriumSolver::default()
-            .solve(
-                f.as_mut(),
-                &case.bearing,
-                &case.lubricant,
-                case.rotor.load_vector(),
-                omega,
-            )
-            .unwrap();
+        let (mut f, eq) = whirl::sweep::equilibrium(&case, omega).unwrap();
         let c = case.bearing.clearance;
         let start = JournalState::at(eq.x + 1e-3 * c, eq.y);
         let sim = Simulation {

@@ -236,23 +236,7 @@ fn reynolds_orbit(
         .unwrap()
         .instance()
         .unwrap();
-    let mut direct = film::build(
-        FilmKind::Reynolds,
-        cav,
-        &case.bearing,
-        &case.lubricant,
-        case.film.grid,
-    )
-    .unwrap();
-    let eq = EquilibriumSolver::default()
-        .solve(
-            direct.as_mut(),
-            &case.bearing,
-            &case.lubricant,
-            case.rotor.load_vector(),
-            omega,
-        )
-        .unwrap();
+    let (mut direct, eq) = whirl::sweep::equilibrium(&case, omega).unwrap();
     let run = Simulation {
         tau_end,
         ..Default::default()
