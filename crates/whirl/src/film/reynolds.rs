@@ -64,8 +64,20 @@ pub struct ReynoldsFilm {
     rhs: Vec<f64>,
     interior: Vec<f64>,
     lcp: Option<Lcp>,
+    /// A film on a grid coarser by two in each direction, whose cavitated set seeds a cold
+    /// Swift–Stieber solve (see [`ReynoldsFilm::seed`]); `None` below [`COARSEST_AROUND`].
+    coarse: Option<Box<ReynoldsFilm>>,
+    /// The state of the last Swift–Stieber solve, to judge whether its set is a good start.
+    last_state: Option<(JournalState, f64)>,
     solves: u64,
 }
+
+/// Grids with fewer nodes around than this are seeded from the full film directly.
+const COARSEST_AROUND: usize = 40;
+
+/// A move larger than this (in c, and in cω for velocities) since the last solve starts the
+/// Swift–Stieber solve from the coarse grid instead of the last cavitated set.
+const WARM_START_REACH: f64 = 0.02;
 
 /// The Swift–Stieber workspace on the half grid.
 #[derive(Debug, Clone)]
@@ -104,6 +116,20 @@ impl ReynoldsFilm {
         let node = |i: usize| i as f64 * dtheta;
         let face = |i: usize| (i as f64 + 0.5) * dtheta;
         let lcp = (cavitation == Cavitation::Reynolds).then(|| Lcp::new(n, m));
+        let coarse = if cavitation == Cavitation::Reynolds
+            && n >= 2 * COARSEST_AROUND.max(Grid::MIN_AROUND)
+            && grid.along >= 7
+        {
+            let g = Grid {
+                around: n / 2,
+                along: (grid.along - 1) / 2 + 1,
+            };
+            Some(Box::new(ReynoldsFilm::new(
+                bearing, lubricant, g, cavitation,
+            )?))
+        } else {
+            None
+        };
         Ok(Self {
             bearing: *bearing,
             viscosity: lubricant.viscosity,
@@ -124,6 +150,8 @@ impl ReynoldsFilm {
             rhs: vec![0.0; n],
             interior: vec![0.0; n * m],
             lcp,
+            coarse,
+            last_state: None,
             solves: 0,
         })
     }
@@ -148,6 +176,7 @@ impl ReynoldsFilm {
         if let Some(l) = self.lcp.as_mut() {
             l.warm = false;
         }
+        self.last_state = None;
     }
 
     fn force_scale(&self) -> f64 {
@@ -184,15 +213,62 @@ impl ReynoldsFilm {
                 self.separable.reconstruct(&mut self.interior);
             }
             Cavitation::Reynolds => {
-                let mut lcp = self.lcp.take().expect("planned for Swift–Stieber");
-                if !lcp.warm {
-                    self.separable.solve(&self.face, &self.h3, &self.rhs);
-                    self.separable.reconstruct(&mut self.interior);
-                    lcp.seed_from_full_film(&self.interior, self.m);
+                let c = self.bearing.clearance;
+                let near = self.last_state.is_some_and(|(s, w)| {
+                    let scale = (c * omega.abs().max(w.abs()))
+                        .max(state.vx.hypot(state.vy))
+                        .max(s.vx.hypot(s.vy))
+                        .max(1e-300);
+                    (s.x - state.x).hypot(s.y - state.y) <= WARM_START_REACH * c
+                        && (s.vx - state.vx).hypot(s.vy - state.vy) <= WARM_START_REACH * scale
+                        && (w - omega).abs() <= WARM_START_REACH * omega.abs().max(w.abs())
+                });
+                let warm = self.lcp.as_ref().is_some_and(|l| l.warm) && near;
+                if !warm {
+                    self.seed(state, omega)?;
                 }
+                let mut lcp = self.lcp.take().expect("planned for Swift–Stieber");
                 let result = lcp.solve(self);
                 self.lcp = Some(lcp);
+                self.last_state = result.is_ok().then_some((*state, omega));
                 result?;
+            }
+        }
+        Ok(())
+    }
+
+    /// A cold start for the Swift–Stieber active set. The primal–dual iteration moves the
+    /// cavity boundary by about a cell per iteration, so a start far from the answer costs
+    /// iterations that grow with the grid (15 at 120×20, 28 at 240×40 from the full film's
+    /// negative region). Instead the same problem is solved on a grid coarser by two in each
+    /// direction (itself seeded the same way, down to [`COARSEST_AROUND`] nodes around) and its
+    /// cavitated set, read at the nearest coarse node, seeds this grid: the boundary is then
+    /// within a coarse cell, and a few iterations finish the job. The answer does not depend
+    /// on the seed (the complementarity problem has one solution); only the work does.
+    fn seed(&mut self, state: &JournalState, omega: f64) -> Result<(), FilmError> {
+        let (n, m) = (self.n, self.m);
+        match self.coarse.as_mut() {
+            Some(coarse) => {
+                coarse.solve(state, omega)?;
+                coarse.interior_pressure();
+                let (nc, mc) = (coarse.n, coarse.m);
+                let lcp = self.lcp.as_mut().expect("planned for Swift–Stieber");
+                for i in 0..n {
+                    let ic = ((i as f64 * nc as f64 / n as f64).round() as usize) % nc;
+                    for j in 0..lcp.mh {
+                        // Interior index j + 1 of m; coarse interior index by the same z.
+                        let frac = (j + 1) as f64 / (m + 1) as f64;
+                        let jc = ((frac * (mc + 1) as f64).round() as usize).clamp(1, mc);
+                        lcp.cavitated[lcp.pos[i] * lcp.mh + j] =
+                            coarse.interior[ic * mc + jc - 1] <= 0.0;
+                    }
+                }
+            }
+            None => {
+                self.separable.solve(&self.face, &self.h3, &self.rhs);
+                self.separable.reconstruct(&mut self.interior);
+                let lcp = self.lcp.as_mut().expect("planned for Swift–Stieber");
+                lcp.seed_from_full_film(&self.interior, m);
             }
         }
         Ok(())
