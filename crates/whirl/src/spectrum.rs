@@ -13,7 +13,9 @@
 //! (a nonlinear film mixes them), each widened by the Hann main lobe (±2.5 bins of the
 //! unpadded record). A component counts when it exceeds `1e-3 c` and, in a forced run, 3 %
 //! of the strongest driven line (weaker tones are higher-order mixing). One at 0.35×–0.55×
-//! is **oil whirl**; otherwise one at 0.05×–0.35× is **oil whip** (the whirl frequency locked onto the journal's natural
+//! is **oil whirl**, one at 0.05×–0.35× **oil whip** — provided it is sustained: when the
+//! motion about the window's mean shrinks by more than a third from the first to the second
+//! half of the window, it is a decaying transient and the verdict is **stable** (the whirl frequency locked onto the journal's natural
 //! frequency instead of following the speed); otherwise the motion has settled (**stable**).
 
 use crate::dynamics::Orbit;
@@ -195,10 +197,24 @@ pub fn analyze(
     let floor = (1e-3 * orbit.clearance).max(0.03 * strongest_driven);
     let whirl = peak_in(0.35, 0.55).filter(|p| p.amplitude > floor);
     let whip = peak_in(0.05, 0.35).filter(|p| p.amplitude > floor);
+    // Sustained or decaying: RMS of the motion about the mean, first against second half.
+    let (mx, my) = (
+        w.iter().map(|p| p.x).sum::<f64>() / n as f64,
+        w.iter().map(|p| p.y).sum::<f64>() / n as f64,
+    );
+    let rms = |part: &[crate::dynamics::Sample]| {
+        (part
+            .iter()
+            .map(|p| (p.x - mx).powi(2) + (p.y - my).powi(2))
+            .sum::<f64>()
+            / part.len().max(1) as f64)
+            .sqrt()
+    };
+    let decaying = rms(&w[n / 2..]) < (2.0 / 3.0) * rms(&w[..n / 2]);
     let (subsynchronous, verdict) = match (whirl, whip) {
-        (Some(p), _) => (Some(p), WhirlVerdict::Whirl),
-        (None, Some(p)) => (Some(p), WhirlVerdict::Whip),
-        (None, None) => (None, WhirlVerdict::Stable),
+        (Some(p), _) if !decaying => (Some(p), WhirlVerdict::Whirl),
+        (None, Some(p)) if !decaying => (Some(p), WhirlVerdict::Whip),
+        (w, p) => (w.or(p), WhirlVerdict::Stable),
     };
     Ok(SpectrumAnalysis {
         orders,
