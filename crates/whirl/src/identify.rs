@@ -17,10 +17,11 @@
 //! * **Derivatives.** Given velocities and accelerations are used as they are. Otherwise
 //!   x and y are differentiated by a Savitzky–Golay filter (local least-squares polynomial of
 //!   degree 4 over 2h + 1 samples, h = 3 by default), and h samples are dropped at each end.
-//!   A degree-4 filter differentiates polynomials to degree 4 exactly; on a sinusoid whose
-//!   phase advances θ per sample its relative error grows like θ⁶: at Δτ = 0.4 it is below
-//!   10⁻³ for the paper preset's 0.31× and 0.73× lines but reaches several 10⁻² for the ≈ 2×
-//!   harmonics a strongly nonlinear film adds, which biases the velocity terms by several %.
+//!   A degree-4 filter on a symmetric window differentiates polynomials exactly to degree 4
+//!   (first derivative) and 5 (second); on a sinusoid whose phase advances θ per sample its
+//!   relative error grows like θ⁴: at Δτ = 0.4 it is about 10⁻⁴ at the paper preset's 0.31×
+//!   line and 10⁻³ at 0.67×, but reaches ≈ 7 % for the ≈ 2× harmonics a strongly nonlinear
+//!   film adds, which biases the velocity terms by several %.
 //!   At Δτ = 0.1 the coefficients come out within 1 % of those from exact derivatives
 //!   (tested). With noisy data a wider window trades bias for noise rejection; sample a rig
 //!   at Δτ ≤ 0.1 (≥ 60 samples per revolution) where you can.
@@ -264,6 +265,14 @@ impl Identifier {
             });
         }
         let n_all = record.t.len();
+        let h_needed = 2 * self.savitzky_golay_half_width.max(2) + 1;
+        if n_all < h_needed.max(16) {
+            return Err(IdentifyError::TooFewSamples {
+                samples: n_all,
+                columns: 0,
+                need: h_needed.max(16),
+            });
+        }
         let dt = (record.t[n_all - 1] - record.t[0]) / (n_all - 1) as f64;
         // Velocities and accelerations: given, or Savitzky–Golay.
         let (vel, acc, first, last, derivatives) = match (&record.velocity, &record.acceleration) {
@@ -394,8 +403,8 @@ impl Identifier {
         let nr: [f64; 2] = std::array::from_fn(|ci| nrmse(&measured[ci], &fitted[ci]));
         // Hold-out: refit on the first part, score on the rest.
         let n_train = ((1.0 - self.holdout) * n as f64).round() as usize;
-        let holdout_nrmse = if self.holdout > 0.0 && n_train >= need && n_train < n {
-            let train = fit(
+        let train = (self.holdout > 0.0 && n_train >= need && n_train < n).then(|| {
+            fit(
                 &design[..n_train * p],
                 n_train,
                 p,
@@ -403,16 +412,29 @@ impl Identifier {
                     measured[0][..n_train].to_vec(),
                     measured[1][..n_train].to_vec(),
                 ],
-            );
-            std::array::from_fn(|ci| {
+            )
+        });
+        let holdout_nrmse = match train {
+            Some(train) if train.rank == p => std::array::from_fn(|ci| {
                 let pred: Vec<f64> = regressors[n_train..]
                     .iter()
                     .map(|z| predict(&train.beta[ci], z))
                     .collect();
                 nrmse(&measured[ci][n_train..], &pred)
-            })
-        } else {
-            [f64::NAN, f64::NAN]
+            }),
+            Some(_) => {
+                warnings.push("hold-out score not computed: the first part of the record alone is rank deficient".into());
+                [f64::NAN, f64::NAN]
+            }
+            None => {
+                if self.holdout > 0.0 {
+                    warnings.push(
+                        "hold-out score not computed: too few samples for a separate training part"
+                            .into(),
+                    );
+                }
+                [f64::NAN, f64::NAN]
+            }
         };
         let t = student_t975(n - p);
         let k = terms.len();

@@ -13,9 +13,10 @@
 //! (a nonlinear film mixes them), each widened by the Hann main lobe (±2.5 bins of the
 //! unpadded record). A component counts when it exceeds `1e-3 c` and, in a forced run, 3 %
 //! of the strongest driven line (weaker tones are higher-order mixing). One at 0.35×–0.55×
-//! is **oil whirl**, one at 0.05×–0.35× **oil whip** — provided it is sustained: when the
-//! motion about the window's mean shrinks by more than a third from the first to the second
-//! half of the window, it is a decaying transient and the verdict is **stable** (the whirl frequency locked onto the journal's natural
+//! is **oil whirl**, one at 0.05×–0.35× **oil whip** (the larger of the two decides) —
+//! provided it is sustained: when that component's own amplitude shrinks by more than a
+//! third from the first to the second half of the window, it is a decaying transient and the
+//! verdict is **stable** (the whirl frequency locked onto the journal's natural
 //! frequency instead of following the speed); otherwise the motion has settled (**stable**).
 
 use crate::dynamics::Orbit;
@@ -197,24 +198,43 @@ pub fn analyze(
     let floor = (1e-3 * orbit.clearance).max(0.03 * strongest_driven);
     let whirl = peak_in(0.35, 0.55).filter(|p| p.amplitude > floor);
     let whip = peak_in(0.05, 0.35).filter(|p| p.amplitude > floor);
-    // Sustained or decaying: RMS of the motion about the mean, first against second half.
-    let (mx, my) = (
-        w.iter().map(|p| p.x).sum::<f64>() / n as f64,
-        w.iter().map(|p| p.y).sum::<f64>() / n as f64,
-    );
-    let rms = |part: &[crate::dynamics::Sample]| {
-        (part
-            .iter()
-            .map(|p| (p.x - mx).powi(2) + (p.y - my).powi(2))
-            .sum::<f64>()
-            / part.len().max(1) as f64)
-            .sqrt()
+    // The larger of the whirl-band and whip-band candidates is the sub-synchronous component.
+    let candidate = match (whirl, whip) {
+        (Some(a), Some(b)) => Some(if a.amplitude >= b.amplitude {
+            (a, WhirlVerdict::Whirl)
+        } else {
+            (b, WhirlVerdict::Whip)
+        }),
+        (Some(a), None) => Some((a, WhirlVerdict::Whirl)),
+        (None, Some(b)) => Some((b, WhirlVerdict::Whip)),
+        (None, None) => None,
     };
-    let decaying = rms(&w[n / 2..]) < (2.0 / 3.0) * rms(&w[..n / 2]);
-    let (subsynchronous, verdict) = match (whirl, whip) {
-        (Some(p), _) if !decaying => (Some(p), WhirlVerdict::Whirl),
-        (None, Some(p)) if !decaying => (Some(p), WhirlVerdict::Whip),
-        (w, p) => (w.or(p), WhirlVerdict::Stable),
+    // Sustained or decaying: the amplitude of that component alone (a Hann-windowed
+    // single-frequency transform) in the first and the second half of the window.
+    let amplitude_at = |part: &[crate::dynamics::Sample], order: f64| -> f64 {
+        let m = part.len();
+        let w = orbit.omega * order;
+        let (mx, my) = (
+            part.iter().map(|p| p.x).sum::<f64>() / m as f64,
+            part.iter().map(|p| p.y).sum::<f64>() / m as f64,
+        );
+        let (mut sx, mut sy, mut g) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0), 0.0);
+        for (k, p) in part.iter().enumerate() {
+            let h = 0.5 - 0.5 * (std::f64::consts::TAU * k as f64 / (m - 1).max(1) as f64).cos();
+            let e = Complex64::from_polar(h, -w * p.t);
+            sx += e * (p.x - mx);
+            sy += e * (p.y - my);
+            g += h;
+        }
+        2.0 * sx.norm().hypot(sy.norm()) / g.max(1e-300)
+    };
+    let (subsynchronous, verdict) = match candidate {
+        Some((p, v)) => {
+            let decaying = amplitude_at(&w[n / 2..], p.order)
+                < (2.0 / 3.0) * amplitude_at(&w[..n / 2], p.order);
+            (Some(p), if decaying { WhirlVerdict::Stable } else { v })
+        }
+        None => (None, WhirlVerdict::Stable),
     };
     Ok(SpectrumAnalysis {
         orders,

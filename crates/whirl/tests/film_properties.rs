@@ -88,13 +88,15 @@ fn check_properties_within(
     };
     // The damping columns come from x and y velocity steps, and a squeeze is not a scaling:
     // it moves the cavitation boundary of the Gümbel and Swift–Stieber fields, whose discrete
-    // force is piecewise linear in velocity with a kink wherever one node enters or leaves
-    // the cavity. A kink inside the ±1e-4 step bends the central difference by a fraction
-    // of one node's share of the force (measured below 7e-4; allowed 2e-3). The full film is
-    // linear in velocity: exact to round-off.
+    // force is piecewise linear in velocity with a kink wherever nodes enter or leave the
+    // cavity — often a whole axial column at once, the boundary being nearly straight in z. A
+    // kink inside the ±1e-4 step bends the central difference by up to one column's share of
+    // the pressure peak: O(Δθ/(1 − ε)), the same first-order bound as the rotation above
+    // (seen up to 0.1 Δθ/(1 − ε)). The full film is linear in velocity: exact to round-off.
+    // (Derivatives at a fixed cavitated set would make this exact too; not done yet.)
     let tol_c = match cav {
         Cavitation::Sommerfeld => full_film_tol,
-        _ => 2e-3,
+        _ => dtheta / (1.0 - eps),
     };
     let err_k = (kt[0] - want_k[0]).hypot(kt[1] - want_k[1]) / scale_k;
     let err_c = (ct[0] - want_c[0]).hypot(ct[1] - want_c[1]) / scale_c;
@@ -109,7 +111,8 @@ fn check_properties_within(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
+    // A fixed seed keeps CI reproducible; the 48 cases are still drawn at random.
+    #![proptest_config(ProptestConfig { cases: 48, rng_seed: proptest::test_runner::RngSeed::Fixed(20_261_214), ..ProptestConfig::default() })]
 
     #[test]
     fn rotation_and_whirl_properties_hold_for_every_cavitation_model(

@@ -209,7 +209,7 @@ impl TrBdf2 {
         y: &State,
         h: f64,
         n: &mut Counters,
-    ) -> Result<Lu4, S::Error> {
+    ) -> Result<Option<Lu4>, S::Error> {
         if self.jac.is_none() || self.stale {
             self.jac = Some(sys.jacobian(t, y)?);
             n.jacobians += 1;
@@ -218,16 +218,19 @@ impl TrBdf2 {
         }
         if let Some((hh, lu)) = self.lu {
             if hh == h {
-                return Ok(lu);
+                return Ok(Some(lu));
             }
         }
         let j = self.jac.unwrap();
         let m: Matrix4 = std::array::from_fn(|r| {
             std::array::from_fn(|c| (if r == c { 1.0 } else { 0.0 }) - h * D * j[r][c])
         });
-        let lu = Lu4::new(m).expect("I − h d J is regular for the step sizes used");
+        let Some(lu) = Lu4::new(m) else {
+            self.stale = true;
+            return Ok(None);
+        };
         self.lu = Some((h, lu));
-        Ok(lu)
+        Ok(Some(lu))
     }
 
     /// Simplified Newton for `Y = base + h d f(Y)`, from `guess`. Converged when the
@@ -285,7 +288,9 @@ impl TrBdf2 {
         c: &Control,
         n: &mut Counters,
     ) -> Result<Option<Trial>, S::Error> {
-        let lu = self.matrix(sys, t, y, h, n)?;
+        let Some(lu) = self.matrix(sys, t, y, h, n)? else {
+            return Ok(None);
+        };
         let base2 = axpy(y, h, &[(D, f)]);
         let Some((y2, f2)) = self.stage(
             sys,
