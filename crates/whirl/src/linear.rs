@@ -14,7 +14,10 @@
 //! the discrete force is piecewise smooth (a node entering the cavity changes the slope by an
 //! amount that vanishes with the grid), and the central difference averages the two slopes.
 //! Eight film solves per set; the Reynolds plan reuses its tables and warm-starts its
-//! cavitated set between them.
+//! cavitated set between them. A film that knows its exact velocity derivatives
+//! ([`FilmModel::velocity_jacobian`]: the Reynolds film does, at the cavitated set of the
+//! state, reusing that set's factorization) gives the damping that way instead: exact for the
+//! discrete film, and free of the kinks a finite step across the cavity boundary picks up.
 
 use crate::bearing::JournalState;
 use crate::film::{FilmError, FilmModel};
@@ -90,6 +93,8 @@ impl Perturbation {
         let dv = self.relative_step * c * omega.abs().max(1.0);
         let mut stiffness = [[0.0; 2]; 2];
         let mut damping = [[0.0; 2]; 2];
+        // The film's own exact velocity derivatives, where it offers them.
+        let exact_damping = film.velocity_jacobian(state, omega)?;
         for j in 0..2 {
             let shift = |s: &JournalState, d: f64, velocity: bool| {
                 let mut s = *s;
@@ -102,11 +107,17 @@ impl Perturbation {
                 s
             };
             for (velocity, step, out) in [(false, dq, &mut stiffness), (true, dv, &mut damping)] {
+                if velocity && exact_damping.is_some() {
+                    continue;
+                }
                 let plus = film.force(&shift(state, step, velocity), omega)?;
                 let minus = film.force(&shift(state, -step, velocity), omega)?;
                 out[0][j] = -(plus.fx - minus.fx) / (2.0 * step);
                 out[1][j] = -(plus.fy - minus.fy) / (2.0 * step);
             }
+        }
+        if let Some(j) = exact_damping {
+            damping = j.map(|row| row.map(|v| -v));
         }
         Ok(LinearCoefficients { stiffness, damping })
     }

@@ -86,18 +86,11 @@ fn check_properties_within(
         Cavitation::Sommerfeld => full_film_tol.max(1e-6),
         _ => dtheta / (1.0 - eps),
     };
-    // The damping columns come from x and y velocity steps, and a squeeze is not a scaling:
-    // it moves the cavitation boundary of the Gümbel and Swift–Stieber fields, whose discrete
-    // force is piecewise linear in velocity with a kink wherever nodes enter or leave the
-    // cavity — often a whole axial column at once, the boundary being nearly straight in z. A
-    // kink inside the ±1e-4 step bends the central difference by up to one column's share of
-    // the pressure peak: O(Δθ/(1 − ε)), the same first-order bound as the rotation above
-    // (seen up to 0.1 Δθ/(1 − ε)). The full film is linear in velocity: exact to round-off.
-    // (Derivatives at a fixed cavitated set would make this exact too; not done yet.)
-    let tol_c = match cav {
-        Cavitation::Sommerfeld => full_film_tol,
-        _ => dtheta / (1.0 - eps),
-    };
+    // The Reynolds film gives its damping from exact velocity derivatives at the cavitated set
+    // of the state (`FilmModel::velocity_jacobian`), and the whirl identity is exact on the
+    // grid, so C·t must hold to round-off for every cavitation model. (Central differences
+    // across the cavity boundary would pick up its kinks: errors of O(Δθ/(1 − ε)) were seen.)
+    let tol_c = full_film_tol;
     let err_k = (kt[0] - want_k[0]).hypot(kt[1] - want_k[1]) / scale_k;
     let err_c = (ct[0] - want_c[0]).hypot(ct[1] - want_c[1]) / scale_c;
     assert!(

@@ -228,6 +228,17 @@ pub trait FilmModel: Send + Sync {
 
     /// Number of film solves (force or pressure evaluations) so far.
     fn solves(&self) -> u64;
+
+    /// `∂F/∂(ẋ, ẏ)` (N·s/m, rows F_x, F_y) at a state, exact for the discrete film where it is
+    /// differentiable — for a cavitating film, at the cavitated set of that state. `None` (the
+    /// default) leaves it to finite differences.
+    fn velocity_jacobian(
+        &mut self,
+        _state: &JournalState,
+        _omega: f64,
+    ) -> Result<Option<crate::nondim::Matrix2>, FilmError> {
+        Ok(None)
+    }
 }
 
 /// Checks a state before a film is asked for its force.

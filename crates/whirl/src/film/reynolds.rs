@@ -456,7 +456,87 @@ impl Lcp {
     }
 }
 
+impl ReynoldsFilm {
+    /// `∂F/∂(ẋ, ẏ)` at the state just solved: the right-hand side is linear in the velocity,
+    /// `∂f_i/∂ẋ = −12 sinc cos θ_i / c`, `∂f_i/∂ẏ = −12 sinc sin θ_i / c`, so the pressure
+    /// derivative is one more solve with the same operator — the full film's, masked by the
+    /// positive-pressure set for Gümbel, and the free-set factorization of the last active-set
+    /// iteration for Swift–Stieber.
+    fn exact_velocity_jacobian(&mut self) -> [[f64; 2]; 2] {
+        let (n, m) = (self.n, self.m);
+        let c = self.bearing.clearance;
+        let s = -self.force_scale() * self.dtheta * self.dz;
+        let mut out = [[0.0; 2]; 2];
+        let mask: Vec<bool> = match self.cavitation {
+            Cavitation::Gumbel => self.interior.iter().map(|p| *p > 0.0).collect(),
+            _ => Vec::new(),
+        };
+        for (col, trig) in [(0usize, &self.cos), (1, &self.sin)] {
+            let rhs: Vec<f64> = (0..n).map(|i| -12.0 * self.sinc * trig[i] / c).collect();
+            let (a, b) = match self.cavitation {
+                Cavitation::Sommerfeld => {
+                    self.separable.solve(&self.face, &self.h3, &rhs);
+                    self.separable.weighted_sums(&self.cos, &self.sin)
+                }
+                Cavitation::Gumbel => {
+                    self.separable.solve(&self.face, &self.h3, &rhs);
+                    let mut dp = vec![0.0; n * m];
+                    self.separable.reconstruct(&mut dp);
+                    let (mut a, mut b) = (0.0, 0.0);
+                    for i in 0..n {
+                        let sum: f64 = (0..m)
+                            .filter(|&j| mask[i * m + j])
+                            .map(|j| dp[i * m + j])
+                            .sum();
+                        a += sum * self.cos[i];
+                        b += sum * self.sin[i];
+                    }
+                    (a, b)
+                }
+                Cavitation::Reynolds => {
+                    let lcp = self.lcp.as_ref().expect("planned for Swift–Stieber");
+                    let cell = self.dtheta * self.dz;
+                    let mut dp = vec![0.0; lcp.p.len()];
+                    for i in 0..n {
+                        for j in 0..lcp.mh {
+                            let k = lcp.pos[i] * lcp.mh + j;
+                            dp[k] = if lcp.cavitated[k] {
+                                0.0
+                            } else {
+                                -rhs[i] * lcp.weight[j] * cell
+                            };
+                        }
+                    }
+                    lcp.band.solve(&mut dp);
+                    let (mut a, mut b) = (0.0, 0.0);
+                    for i in 0..n {
+                        let base = lcp.pos[i] * lcp.mh;
+                        let sum: f64 = (0..lcp.mh).map(|j| lcp.weight[j] * dp[base + j]).sum();
+                        a += sum * self.cos[i];
+                        b += sum * self.sin[i];
+                    }
+                    (2.0 * a, 2.0 * b)
+                }
+            };
+            out[0][col] = s * a;
+            out[1][col] = s * b;
+        }
+        out
+    }
+}
+
 impl FilmModel for ReynoldsFilm {
+    fn velocity_jacobian(
+        &mut self,
+        state: &JournalState,
+        omega: f64,
+    ) -> Result<Option<[[f64; 2]; 2]>, FilmError> {
+        // `solve` leaves the unclipped full film in `interior` (Gümbel) and the factorization
+        // of the final cavitated set in the active-set workspace (Swift–Stieber).
+        self.solve(state, omega)?;
+        Ok(Some(self.exact_velocity_jacobian()))
+    }
+
     fn force(&mut self, state: &JournalState, omega: f64) -> Result<FilmForce, FilmError> {
         self.solve(state, omega)?;
         let (sa, sb) = match self.cavitation {
