@@ -62,6 +62,24 @@ pub struct Record {
     pub acceleration: Option<(Vec<f64>, Vec<f64>)>,
 }
 
+impl Record {
+    /// The record of a simulated orbit; with `derivatives`, its velocities and accelerations
+    /// (the model's own) come along, otherwise only what a rig would measure.
+    pub fn from_orbit(o: &Orbit, derivatives: bool) -> Record {
+        let s = &o.samples;
+        let col = |f: fn(&crate::dynamics::Sample) -> f64| s.iter().map(f).collect::<Vec<f64>>();
+        Record {
+            t: col(|p| p.t),
+            x: col(|p| p.x),
+            y: col(|p| p.y),
+            fx: col(|p| p.fx),
+            fy: col(|p| p.fy),
+            velocity: derivatives.then(|| (col(|p| p.vx), col(|p| p.vy))),
+            acceleration: derivatives.then(|| (col(|p| p.ax), col(|p| p.ay))),
+        }
+    }
+}
+
 /// What is wrong with a record file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RecordError {

@@ -188,17 +188,7 @@ fn summarize(r: &crate::transient::TransientResult) -> RunSummary {
 
 /// The record of an orbit with the exact (model) velocities and accelerations.
 pub fn record_of(o: &Orbit) -> Record {
-    let s = &o.samples;
-    let col = |f: fn(&crate::dynamics::Sample) -> f64| s.iter().map(f).collect::<Vec<f64>>();
-    Record {
-        t: col(|p| p.t),
-        x: col(|p| p.x),
-        y: col(|p| p.y),
-        fx: col(|p| p.fx),
-        fy: col(|p| p.fy),
-        velocity: Some((col(|p| p.vx), col(|p| p.vy))),
-        acceleration: Some((col(|p| p.ax), col(|p| p.ay))),
-    }
+    Record::from_orbit(o, true)
 }
 
 /// ε at which a closed form has Sommerfeld number `s` (bisection; S falls with ε).

@@ -15,17 +15,7 @@ use whirl::{taylor, Case, FilmForce, JournalState};
 const RPM: f64 = std::f64::consts::TAU / 60.0;
 
 fn record(o: &Orbit, given: bool) -> Record {
-    let s = &o.samples;
-    let col = |f: fn(&whirl::dynamics::Sample) -> f64| s.iter().map(f).collect::<Vec<f64>>();
-    Record {
-        t: col(|p| p.t),
-        x: col(|p| p.x),
-        y: col(|p| p.y),
-        fx: col(|p| p.fx),
-        fy: col(|p| p.fy),
-        velocity: given.then(|| (col(|p| p.vx), col(|p| p.vy))),
-        acceleration: given.then(|| (col(|p| p.ax), col(|p| p.ay))),
-    }
+    Record::from_orbit(o, given)
 }
 
 /// A film whose force increment is a known polynomial of the paper's form about q₀:
