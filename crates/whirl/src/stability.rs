@@ -16,7 +16,7 @@
 
 use crate::case::Case;
 use crate::linear::{LinearCoefficients, Perturbation};
-use crate::statics::StaticsError;
+use crate::statics::{OperatingPoint, StaticsError};
 use rayon::prelude::*;
 use rustfft::num_complex::Complex64;
 
@@ -130,9 +130,16 @@ pub struct StabilityReport {
 pub fn at_speed(case: &Case, omega: f64) -> Result<StabilityPoint, StaticsError> {
     let (mut f, p) = crate::sweep::equilibrium(case, omega)?;
     let k = Perturbation::default().coefficients(f.as_mut(), &p.state(), omega)?;
-    let ev = eigenvalues(case.rotor.mass, &k);
+    Ok(point(case.rotor.mass, &p, &k))
+}
+
+/// The stability of a journal of mass `mass` at an operating point whose dimensional
+/// coefficients are already known.
+pub fn point(mass: f64, p: &OperatingPoint, k: &LinearCoefficients) -> StabilityPoint {
+    let omega = p.omega;
+    let ev = eigenvalues(mass, k);
     let lead = ev[0];
-    Ok(StabilityPoint {
+    StabilityPoint {
         omega,
         eccentricity_ratio: p.eccentricity_ratio,
         sommerfeld_number: p.sommerfeld_number,
@@ -140,7 +147,7 @@ pub fn at_speed(case: &Case, omega: f64) -> Result<StabilityPoint, StaticsError>
         max_real: lead.re,
         whirl_ratio: lead.im.abs() / omega,
         log_decrement: -std::f64::consts::TAU * lead.re / lead.im.abs().max(1e-300),
-    })
+    }
 }
 
 /// Sweeps the case's speeds (in parallel) and root-finds the threshold between the first
@@ -152,6 +159,15 @@ pub fn sweep(case: &Case) -> Result<StabilityReport, StaticsError> {
         .par_iter()
         .map(|&w| at_speed(case, w))
         .collect::<Result<Vec<_>, _>>()?;
+    from_points(case, points)
+}
+
+/// The verdict and threshold from stability points already computed (sorted by speed); only
+/// the bisection for the threshold solves the film again.
+pub fn from_points(
+    case: &Case,
+    points: Vec<StabilityPoint>,
+) -> Result<StabilityReport, StaticsError> {
     let unstable: Vec<bool> = points.iter().map(|p| p.max_real > 0.0).collect();
     let verdict = if unstable.iter().all(|&u| u) {
         Verdict::UnstableEverywhere

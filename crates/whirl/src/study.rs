@@ -370,7 +370,12 @@ impl Study {
                 t1.elapsed().as_secs_f64(),
             ));
             let t2 = std::time::Instant::now();
-            let report = step(stability::sweep(&c), || format!("{} stability", cav.name()))?;
+            let mut points: Vec<StabilityPoint> =
+                rows.iter().map(|r| r.stability.clone()).collect();
+            points.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+            let report = step(stability::from_points(&c, points), || {
+                format!("{} stability", cav.name())
+            })?;
             timings.push((
                 format!("{} threshold search", cav.name()),
                 t2.elapsed().as_secs_f64(),

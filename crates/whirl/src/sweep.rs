@@ -41,20 +41,25 @@ fn report(
     })
 }
 
+/// Plans the film the case asks for.
+pub fn plan(case: &Case) -> Result<Box<dyn film::FilmModel>, FilmError> {
+    let spec = &case.film;
+    film::build(
+        spec.kind,
+        spec.cavitation,
+        &case.bearing,
+        &case.lubricant,
+        spec.grid,
+    )
+}
+
 /// Plans the case's film and finds its static equilibrium under the case's load at ω; the
 /// film comes back for more work at that point.
 pub fn equilibrium(
     case: &Case,
     omega: f64,
 ) -> Result<(Box<dyn film::FilmModel>, OperatingPoint), StaticsError> {
-    let spec = &case.film;
-    let mut f = film::build(
-        spec.kind,
-        spec.cavitation,
-        &case.bearing,
-        &case.lubricant,
-        spec.grid,
-    )?;
+    let mut f = plan(case)?;
     let p = EquilibriumSolver::default().solve(
         f.as_mut(),
         &case.bearing,
@@ -90,14 +95,7 @@ pub fn at_eccentricities(
     eccentricities
         .par_iter()
         .map(|&eps| {
-            let spec = &case.film;
-            let mut film = film::build(
-                spec.kind,
-                spec.cavitation,
-                &case.bearing,
-                &case.lubricant,
-                spec.grid,
-            )?;
+            let mut film = plan(case)?;
             let point = at_eccentricity(
                 film.as_mut(),
                 &case.bearing,

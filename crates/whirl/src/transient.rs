@@ -102,34 +102,19 @@ impl Transient {
         film: &mut dyn FilmModel,
         progress: impl FnMut(f64),
     ) -> Result<TransientResult, TransientError> {
-        let equilibrium = EquilibriumSolver::default()
-            .solve(
-                film,
-                &case.bearing,
-                &case.lubricant,
-                case.rotor.load_vector(),
-                self.omega,
-            )
-            .ok();
+        let solved = EquilibriumSolver::default().solve(
+            film,
+            &case.bearing,
+            &case.lubricant,
+            case.rotor.load_vector(),
+            self.omega,
+        );
         let start = match self.start {
-            Start::Equilibrium => match &equilibrium {
-                Some(p) => p.state(),
-                None => {
-                    return Err(EquilibriumSolver::default()
-                        .solve(
-                            film,
-                            &case.bearing,
-                            &case.lubricant,
-                            case.rotor.load_vector(),
-                            self.omega,
-                        )
-                        .unwrap_err()
-                        .into())
-                }
-            },
+            Start::Equilibrium => solved.as_ref().map_err(|e| e.clone())?.state(),
             Start::Center => JournalState::default(),
             Start::State(s) => s,
         };
+        let equilibrium = solved.ok();
         let run = self.simulation.run(
             film,
             case.rotor.mass,

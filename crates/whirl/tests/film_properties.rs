@@ -198,8 +198,10 @@ fn equilibrium_form_of_the_properties() {
             (kt[0] / kw - 1.0).abs() < tol_k && (kt[1] / kw).abs() < tol_k,
             "{cav:?}: K t = {kt:?}, want ({kw}, 0)"
         );
+        // Exact velocity derivatives and the exact whirl identity: round-off (the equilibrium
+        // itself holds to 1e-10 of the load).
         assert!(
-            (ct[1] / cw - 1.0).abs() < 2e-3 && (ct[0] / cw).abs() < 2e-3,
+            (ct[1] / cw - 1.0).abs() < 1e-8 && (ct[0] / cw).abs() < 1e-8,
             "{cav:?}: C t = {ct:?}, want (0, {cw})"
         );
     }
